@@ -40,7 +40,10 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.fft as sfft
 
-from . import envelope as _env
+from .envelope.band import _band_power, _sk_of_envelope, _tapered
+from .envelope.kurtogram import _kurtogram_cap, _kurtogram_from_spec
+from .envelope.prewhiten import _trimmed_kurtosis
+from .envelope.ses import _ses_from_spec
 from .errors import InputError
 from .separation import drs_gain
 
@@ -137,7 +140,7 @@ class ChannelRoutes:
 def tapered_spectrum(x):
     """``rfft`` of the mean-removed, edge-tapered record at a fast FFT length (shared by every route)."""
     a = np.asarray(x, dtype=float)
-    return sfft.rfft(_env._tapered(a), n=sfft.next_fast_len(a.size, real=True))
+    return sfft.rfft(_tapered(a), n=sfft.next_fast_len(a.size, real=True))
 
 
 def velocity_rms_from_spectrum(spec, n, fs, units, shaft_hz):
@@ -242,16 +245,16 @@ def analyse_routes(x, fs, frequencies, *, n_ses_harmonics=5, routes=DEFAULT_ROUT
     spectra, bands, band_sk, n_bands = {}, {}, {}, {}
     if whitened is None:
         w, y = prewhitened_signal(spec, n, fs, top_hz)
-        pw_kurtosis = _env._trimmed_kurtosis(y)
+        pw_kurtosis = _trimmed_kurtosis(y)
     else:
         w, y, pw_kurtosis = whitened
     if not return_prewhitened:
         y = None
     if "ses" in routes:
-        spectra["ses"] = _env._ses_from_spec(spec, nfft, n, fs, 0.0, top_hz, ses_top)
+        spectra["ses"] = _ses_from_spec(spec, nfft, n, fs, 0.0, top_hz, ses_top)
         bands["ses"] = (0.0, top_hz)
     if "cpw_ses" in routes:
-        spectra["cpw_ses"] = _env._ses_from_spec(w, nfft, n, fs, 0.0, top_hz, ses_top)
+        spectra["cpw_ses"] = _ses_from_spec(w, nfft, n, fs, 0.0, top_hz, ses_top)
         bands["cpw_ses"] = (0.0, top_hz)
     kg = kg_drs = None
     band_raw_sk = None
@@ -259,19 +262,19 @@ def analyse_routes(x, fs, frequencies, *, n_ses_harmonics=5, routes=DEFAULT_ROUT
     if need_kg and width_min < top_hz - low_min:
         nk = min(n, _KURTOGRAM_SAMPLES)
         nfk = sfft.next_fast_len(nk, real=True)
-        sk_spec = sfft.rfft(_env._tapered(a[:nk]), n=nfk) if nk < n else spec
+        sk_spec = sfft.rfft(_tapered(a[:nk]), n=nfk) if nk < n else spec
         nfk = nfk if nk < n else nfft
-        cap = _env._kurtogram_cap(nk, fs, None, min(width_min, fs / 2.0), 256)
+        cap = _kurtogram_cap(nk, fs, None, min(width_min, fs / 2.0), 256)
         if "band_search" in routes:
             wk = _whiten(sk_spec) if nk < n else w
-            kg = _env._kurtogram_from_spec(wk, nk, nfk, fs, cap)
+            kg = _kurtogram_from_spec(wk, nk, nfk, fs, cap)
             pick = _best_band(kg, low_min, width_min, top_hz)
             if pick is not None:
                 lo, hi, sk, n_ok = pick
-                spectra["band_search"] = _env._ses_from_spec(w, nfft, n, fs, lo, hi, min(ses_top, hi - lo))
+                spectra["band_search"] = _ses_from_spec(w, nfft, n, fs, lo, hi, min(ses_top, hi - lo))
                 bands["band_search"], band_sk["band_search"], n_bands["band_search"] = (lo, hi), sk, n_ok
-                e2, valid, _ = _env._band_power(spec, nfft, n, fs, lo, hi)
-                band_raw_sk = float(_env._sk_of_envelope(e2[:valid]))
+                e2, valid, _ = _band_power(spec, nfft, n, fs, lo, hi)
+                band_raw_sk = float(_sk_of_envelope(e2[:valid]))
                 del e2
         if "drs_kurtogram_ses" in routes:
             fg, g = drs_gain(a, fs, frequencies.shaft_hz)
@@ -283,11 +286,11 @@ def analyse_routes(x, fs, frequencies, *, n_ses_harmonics=5, routes=DEFAULT_ROUT
             residual = np.multiply(spec, keep, out=w)  # w is not needed any more: its memory takes the residual
             del keep, w
             r_k = residual if nk == n else sk_spec * (1.0 - np.interp(np.arange(sk_spec.size) * (fs / nfk), fg, g))
-            kg_drs = _env._kurtogram_from_spec(r_k, nk, nfk, fs, cap)
+            kg_drs = _kurtogram_from_spec(r_k, nk, nfk, fs, cap)
             pick = _best_band(kg_drs, low_min, width_min, top_hz)
             if pick is not None:
                 lo, hi, sk, n_ok = pick
-                spectra["drs_kurtogram_ses"] = _env._ses_from_spec(residual, nfft, n, fs, lo, hi, min(ses_top, hi - lo))
+                spectra["drs_kurtogram_ses"] = _ses_from_spec(residual, nfft, n, fs, lo, hi, min(ses_top, hi - lo))
                 bands["drs_kurtogram_ses"], band_sk["drs_kurtogram_ses"] = (lo, hi), sk
                 n_bands["drs_kurtogram_ses"] = n_ok
     return ChannelRoutes(spectra=spectra, bands=bands, band_sk=band_sk, n_bands=n_bands, kurtogram=kg,

@@ -37,7 +37,7 @@ from .quality import check_quality, mend
 from .record import Record
 from .results import (ChannelResult, EnvelopeAnalysis, HarmonicLine, Indicators, RouteAnalysis, ScoreResult,
                       Spectra)
-from .envelope import _trimmed_kurtosis
+from .envelope.prewhiten import _trimmed_kurtosis
 from .routes import (DEFAULT_ROUTES, FUSED_ROUTES, ROUTE_DESCRIPTIONS, ROUTES, analyse_routes, prewhitened_signal,
                      tapered_spectrum, usable_band, velocity_rms_from_spectrum)
 from .severity import ASSETS, asset_from_metadata, assess_severity

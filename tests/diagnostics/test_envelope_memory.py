@@ -1,7 +1,7 @@
 """The envelope chain's memory-bounded implementation against the plain one it replaced.
 
 The squared envelope spectrum (SES) is computed in single precision over the envelope block's own
-memory (diagnostics.envelope._ses_from_spec); the reference below is the double-precision chain written
+memory (diagnostics.envelope.ses._ses_from_spec); the reference below is the double-precision chain written
 out plainly (band-pass by FFT, analytic signal, squared envelope, Hann window, FFT). Both must give the
 same harmonic lines, to a few parts in a million of their amplitudes and the same significance, on real
 recordings (CWRU, MFPT crops in tests/data) and on a synthetic outer-race record.
@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 import scipy.fft as sfft
 
-from racewave.diagnostics import envelope as env
+from racewave.diagnostics.envelope import band as env_band, ses as env_ses
 from racewave.diagnostics.harmonics import harmonic_table
 from racewave.diagnostics.io import read_record
 from racewave.diagnostics.kinematics import get_bearing
@@ -93,7 +93,7 @@ def test_single_precision_ses_gives_the_lines_of_the_double_precision_one(name, 
     bands = [(0.0, top, ses_top), (0.25 * top, 0.75 * top, ses_top)]
     for source in (w, spec):
         for lo, hi, max_hz in bands:
-            f_new, s_new = env._ses_from_spec(source, nfft, n, fs, lo, hi, max_hz)
+            f_new, s_new = env_ses._ses_from_spec(source, nfft, n, fs, lo, hi, max_hz)
             f_ref, s_ref = _reference_ses(source, nfft, n, fs, lo, hi, max_hz)
             np.testing.assert_array_equal(f_new, f_ref)
             assert s_new.dtype == np.float64
@@ -113,17 +113,17 @@ def test_band_power_is_the_squared_envelope_to_the_last_bit():
     nfft = sfft.next_fast_len(n, real=True)
     spec = tapered_spectrum(x)
     for lo, hi in ((0.0, 25_600.0), (2000.0, 6000.0)):
-        c, _ = env._band_envelope(spec, nfft, n, rec.fs_hz, lo, hi)
-        buf, valid, _ = env._band_power(spec, nfft, n, rec.fs_hz, lo, hi)
+        c, _ = env_band._band_envelope(spec, nfft, n, rec.fs_hz, lo, hi)
+        buf, valid, _ = env_band._band_power(spec, nfft, n, rec.fs_hz, lo, hi)
         np.testing.assert_array_equal(buf[:valid], c.real ** 2 + c.imag ** 2)
         assert not np.any(buf[valid:])
 
 
-@pytest.mark.parametrize("m", [5, 1000, env._CACHE_MAX + 12_345])
+@pytest.mark.parametrize("m", [5, 1000, env_ses._CACHE_MAX + 12_345])
 def test_hann_windows_computed_in_place_equal_numpy_s(m):
     want = np.hanning(m + 2)[1:-1]
-    np.testing.assert_array_equal(env._hann(m), want)
-    np.testing.assert_array_equal(np.concatenate([w for _, _, w in env._hann_pieces(m)]), want)
+    np.testing.assert_array_equal(env_ses._hann(m), want)
+    np.testing.assert_array_equal(np.concatenate([w for _, _, w in env_ses._hann_pieces(m)]), want)
 
 
 def test_scoring_a_long_record_holds_about_four_copies_of_it():

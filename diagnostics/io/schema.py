@@ -176,6 +176,8 @@ CONDITIONS = {
     "speed_kmh": ("float", "km/h", "vehicle speed (locomotive; NaN for the rig)"),
     "shaft_hz": ("float", "Hz", "motor shaft rotation frequency"),
     "load_kn": ("float", "kN", "radial bearing load (rig; NaN for the locomotive)"),
+    "unbalance_um": ("float", "um", "rotor mass eccentricity of the rotating unbalance force (rig; NaN for the locomotive)"),
+    "misalignment_n": ("float", "N", "amplitude of the 2x misalignment force on the rotor (rig; NaN for the locomotive)"),
     "torque_knm": ("float", "kN m", "motor torque (NaN when the model default was used)"),
     "track_class": ("str", "1", "track irregularity spectrum (locomotive; '' for the rig)"),
     "seed": ("int", "1", "seed of the simulation (track irregularity and other model randomness)"),

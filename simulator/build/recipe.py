@@ -31,12 +31,13 @@ MODELS = ("rig", "locomotive")
 
 #: grid axes in nesting order -> (models it applies to, validator)
 AXES = ("race", "wavenumber", "amplitude_um", "spectrum_rms_um", "spectrum_decay", "defect", "defect_width_mm",
-        "defect_depth_um", "defect_angle_deg", "bearing", "speed_kmh", "shaft_hz", "load_kn", "track_class",
-        "torque_knm", "seed")
+        "defect_depth_um", "defect_angle_deg", "bearing", "speed_kmh", "shaft_hz", "load_kn", "unbalance_um",
+        "misalignment_n", "track_class", "torque_knm", "seed")
 #: fault axes shared by both models (docs/faults.md): waviness spectrum on ``race``, localized defect
 FAULT_AXES = {"spectrum_rms_um", "spectrum_decay", "defect", "defect_width_mm", "defect_depth_um", "defect_angle_deg"}
 _MODEL_AXES = {
-    "rig": {"race", "wavenumber", "amplitude_um", "shaft_hz", "load_kn", "seed", "bearing"} | FAULT_AXES,
+    "rig": {"race", "wavenumber", "amplitude_um", "shaft_hz", "load_kn", "unbalance_um", "misalignment_n", "seed",
+            "bearing"} | FAULT_AXES,
     "locomotive": {"race", "wavenumber", "amplitude_um", "speed_kmh", "track_class", "torque_knm", "seed"}
     | FAULT_AXES,
 }
@@ -52,6 +53,8 @@ _RANGES = {  # physical sanity limits [unit of the key]; the models check their 
     "speed_kmh": (1.0, 200.0, "km/h"),
     "shaft_hz": (0.1, 500.0, "Hz"),
     "load_kn": (0.0, 1000.0, "kN"),
+    "unbalance_um": (0.0, 50000.0, "um"),
+    "misalignment_n": (0.0, 5e5, "N"),
     "torque_knm": (-30.0, 30.0, "kN m"),
 }
 _TOP = {"dataset", "base", "grid", "sensor", "windows"}
@@ -192,7 +195,7 @@ def _parse_block(i, block, model) -> dict:
             raise InputError(f"amplitude_um must be a number in [0, 50] um, got {a!r}")
         amps.append(check_range("amplitude_um", a, *_RANGES["amplitude_um"][:2], unit="um"))
     out["amplitude_um"] = list(dict.fromkeys(amps))
-    for axis in ("speed_kmh", "shaft_hz", "load_kn", "torque_knm", "spectrum_rms_um", "spectrum_decay",
+    for axis in ("speed_kmh", "shaft_hz", "load_kn", "unbalance_um", "misalignment_n", "torque_knm", "spectrum_rms_um", "spectrum_decay",
                  "defect_width_mm", "defect_depth_um", "defect_angle_deg"):
         if axis in block:
             lo, hi, unit = _RANGES[axis]

@@ -46,6 +46,7 @@ G_RHO = 18           # target h·λ of the automatic sub-step count (< RK4_STABI
 G_X_LIMIT = 19       # |relative displacement| beyond which the run is declared diverged [m]
 G_DT = 20            # macro step [s]
 G_SCHEME = 21        # bearing integrator: SCHEME_RK4 (0.0) or SCHEME_SEMI (1.0)
+G_MISALIGN = 22      # 2x coupling reaction of a misaligned shaft F_m [N] (force F_m e_r(2 θ_rot))
 N_GPAR = 24
 
 # rig outer DOFs: rotor x, z, spin deviation θ̃ = θ − Ω t; housing x, z, pitch β
@@ -92,8 +93,11 @@ def _rig_accel(q, v, t, kin, fpar, ipar, gpar, res, lump, acc):
     th = kin[K_THETA]
     thd = kin[K_THETADOT]
     unb = gpar[G_UNBALANCE] * thd * thd
-    fx_r = res[R_FX_ROTOR] + lump[0] - c_de * kin[K_XDOT] + gpar[G_LOAD_X] + unb * math.sin(th)
-    fz_r = res[R_FZ_ROTOR] + lump[1] - c_de * kin[K_ZDOT] + gpar[G_LOAD_Z] + unb * math.cos(th)
+    mis = gpar[G_MISALIGN]
+    fx_r = res[R_FX_ROTOR] + lump[0] - c_de * kin[K_XDOT] + gpar[G_LOAD_X] + unb * math.sin(th) \
+        + mis * math.sin(2.0 * th)
+    fz_r = res[R_FZ_ROTOR] + lump[1] - c_de * kin[K_ZDOT] + gpar[G_LOAD_Z] + unb * math.cos(th) \
+        + mis * math.cos(2.0 * th)
     t_r = res[R_T_ROTOR] - gpar[G_K_DRIVE] * q[Q_TH] - gpar[G_C_DRIVE] * v[Q_TH]
     acc[Q_XR] = fx_r / gpar[G_M_ROTOR]
     acc[Q_ZR] = fz_r / gpar[G_M_ROTOR]

@@ -6,8 +6,11 @@ The rig is the smallest outer model that exercises the detailed bearing exactly 
 * rotor: translation ``x_r, z_r`` [m] and spin ``θ = Ω t + θ̃`` [rad]; mass ``M`` [kg], polar inertia ``I_p``
   [kg·m²]; driven at the given shaft speed ``Ω`` through a torsional coupling (stiffness ``k_d`` [N·m/rad],
   damping ``c_d`` [N·m·s/rad]) from a constant-speed drive; constant radial force ``P`` in the direction
-  ``load_angle`` (measured like σ: from +z, downward, toward +x) and an optional rotating unbalance force
-  ``M e_u θ̇² e_r(θ)``. The rotor weight is part of ``P`` (no separate gravity on the rotor). The rotor has
+  ``load_angle`` (measured like σ: from +z, downward, toward +x), an optional rotating unbalance force
+  ``M e_u θ̇² e_r(θ)`` (docs/model.md §2.5, ``e_r(θ) = (sin θ, cos θ)``) and an optional misalignment force
+  ``F_m e_r(2θ)``: the twice-per-revolution reaction of a flexible coupling to a misaligned shaft, the
+  dominant 2× harmonic of misalignment (Sekhar & Prabhu 1995, J. Sound Vib. 185(4) 655–671; review: Kumar,
+  Sathujoda & Ranjan 2021, J. Vibroeng.) [CHOICE: one harmonic of constant amplitude]. The rotor weight is part of ``P`` (no separate gravity on the rotor). The rotor has
   no tilt, so both bearings see the same relative displacement and the DE bearing carries about half of
   ``P`` (the NDE bearing has the same geometry);
 * DE bearing: :mod:`simulator.core.bearing` detailed model (:class:`~simulator.models.bearing.BearingModel`:
@@ -125,7 +128,11 @@ class RigModel:
     load_angle_deg : float
         Direction of ``P`` from +z (down) toward +x [deg].
     unbalance_eccentricity_m : float
-        Mass eccentricity ``e_u`` of the rotor [m] (0 = no unbalance; 13.5 µm is ISO 1940 G2.5 at 29.5 Hz).
+        Mass eccentricity ``e_u`` of the rotor [m] (0 = no unbalance; 13.5 µm is ISO 1940 G2.5 at 29.5 Hz); up to
+        0.05 m, as the equivalent eccentricity of any rotating load at shaft rate (an overhung coupling's or the
+        driven machine's unbalance, a bent shaft).
+    misalignment_force_n : float
+        Amplitude ``F_m`` of the 2× misalignment force on the rotor [N] (0 = aligned; module docstring).
     rotor_mass_kg, rotor_inertia_kg_m2 : float
         Rotor mass [kg] and polar inertia [kg·m²] (docs/model.md §6: 700 kg, 15 kg·m²).
     drive_stiffness_nm_rad, drive_damping_nms_rad : float
@@ -173,6 +180,7 @@ class RigModel:
     radial_load_n: float = 10.0e3
     load_angle_deg: float = 0.0
     unbalance_eccentricity_m: float = 0.0
+    misalignment_force_n: float = 0.0
     rotor_mass_kg: float = 700.0
     rotor_inertia_kg_m2: float = 15.0
     drive_stiffness_nm_rad: float = 1.0e4
@@ -203,7 +211,8 @@ class RigModel:
         check_range("shaft_hz", self.shaft_hz, 0.5, 500.0, unit="Hz")
         check_range("radial_load_n", self.radial_load_n, 0.0, 5e5, unit="N")
         check_range("load_angle_deg", self.load_angle_deg, -360.0, 360.0, unit="deg")
-        check_range("unbalance_eccentricity_m", self.unbalance_eccentricity_m, 0.0, 1e-3, unit="m")
+        check_range("unbalance_eccentricity_m", self.unbalance_eccentricity_m, 0.0, 0.05, unit="m")
+        check_range("misalignment_force_n", self.misalignment_force_n, 0.0, 5e5, unit="N")
         check_range("rotor_mass_kg", self.rotor_mass_kg, 0.0, 1e5, low_open=True, unit="kg")
         check_range("rotor_inertia_kg_m2", self.rotor_inertia_kg_m2, 0.0, 1e4, low_open=True, unit="kg m^2")
         check_range("drive_stiffness_nm_rad", self.drive_stiffness_nm_rad, 0.0, 1e9, unit="N m/rad")
@@ -337,6 +346,7 @@ class RigModel:
         g[kr.G_LOAD_X] = self.radial_load_n * math.sin(ang)
         g[kr.G_LOAD_Z] = self.radial_load_n * math.cos(ang)
         g[kr.G_UNBALANCE] = self.rotor_mass_kg * self.unbalance_eccentricity_m
+        g[kr.G_MISALIGN] = self.misalignment_force_n
         g[kr.G_K_DRIVE] = self.drive_stiffness_nm_rad
         g[kr.G_C_DRIVE] = self.drive_damping_nms_rad
         g[kr.G_OMEGA] = 2.0 * math.pi * self.shaft_hz
@@ -351,11 +361,13 @@ class RigModel:
 def rig_options(base: RigModel | None = None, *, race=None, wavenumber=None, amplitude_um=None, shaft_hz=None,
                 load_kn=None, duration_s=None, seed=None, spectrum_rms_um=None, spectrum_decay=None,
                 spectrum_orders=None, defect=None, defect_width_mm=None, defect_depth_um=None, defect_angle_deg=None,
-                defect_element=None, bearing_name=None, **fields_) -> RigModel:
+                defect_element=None, bearing_name=None, unbalance_um=None, misalignment_n=None,
+                **fields_) -> RigModel:
     """A :class:`RigModel` from edge-unit options (µm, kN, mm, deg) as the CLI and the recipes speak them, plus
     any RigModel or BearingModel field. The fault options (``spectrum_*``, ``defect*``, ``bearing_name``; a
     string ``bearing`` is taken as ``bearing_name``) are those of :func:`simulator.models.faults.fault_changes`;
-    a sampled spectrum's phases come from ``seed``."""
+    a sampled spectrum's phases come from ``seed``. ``unbalance_um`` is the rotor's mass eccentricity [µm] and
+    ``misalignment_n`` the 2× misalignment force [N] (the rotating-load options of the recipes)."""
     from racewave.simulator.models.faults import fault_changes
 
     rig = base if base is not None else RigModel()
@@ -393,6 +405,11 @@ def rig_options(base: RigModel | None = None, *, race=None, wavenumber=None, amp
         changes["radial_load_n"] = load * 1e3
     if duration_s is not None:
         changes["duration_s"] = duration_s
+    if unbalance_um is not None:
+        changes["unbalance_eccentricity_m"] = float(check_range("unbalance_um", unbalance_um, 0.0, 50000.0,
+                                                                unit="um")) * 1e-6
+    if misalignment_n is not None:
+        changes["misalignment_force_n"] = float(check_range("misalignment_n", misalignment_n, 0.0, 5e5, unit="N"))
     if seed is not None:
         changes["seed"] = seed
     unknown = sorted(set(changes) - {f.name for f in fields(RigModel)})
@@ -627,7 +644,8 @@ def run_conditions(rig: RigModel) -> dict:
         "wavenumber": b.wavenumber if wavy else 0,
         "amplitude_um": b.wave_amplitude_m * 1e6 if wavy else 0.0,
         "n_rollers": b.n_rollers, "pinion_teeth": -1, "shaft_hz": rig.shaft_hz,
-        "load_kn": rig.radial_load_n * 1e-3, "seed": rig.seed, "duration_s": rig.duration_s, "status": "ok",
+        "load_kn": rig.radial_load_n * 1e-3, "unbalance_um": rig.unbalance_eccentricity_m * 1e6,
+        "misalignment_n": rig.misalignment_force_n, "seed": rig.seed, "duration_s": rig.duration_s, "status": "ok",
         **faults,
     }
 

@@ -11,9 +11,13 @@ from racewave.diagnostics.errors import InputError
 from racewave.diagnostics.features import WavinessFeatures, window_table
 from racewave.diagnostics.kinematics import bearing_frequencies, get_bearing
 from racewave.simulator.build.recipe import parse_recipe
-from racewave.simulator.build.target import CWRU_PIT_WIDTHS_MM, target_recipe
+from racewave.simulator.build.target import (CWRU_PIT_WIDTHS_MM, ROTATING_LOADS, SMALL_MACHINE,
+                                             rotating_load_fields, target_recipe)
+from racewave.simulator.core import rig as kr
 from racewave.simulator.build.tasks import simulate_arguments, task_payload
-from racewave.simulator.models.rig import STEPS_PER_DEFECT, _resolve, rig_options
+from racewave.diagnostics.envelope import squared_envelope_spectrum
+from racewave.diagnostics.harmonics import line_prominence
+from racewave.simulator.models.rig import STEPS_PER_DEFECT, RigModel, _resolve, rig_options, simulate_rig
 
 CWRU_HZ = 1797.0 / 60.0
 
@@ -27,14 +31,17 @@ def _rigs(recipe):
 
 
 def test_cwru_recipe_is_the_ball_bearing_with_its_pits_around_the_operating_point():
-    recipe = parse_recipe(target_recipe("skf-6205", CWRU_HZ, 12000.0))
-    # 3 speeds x 3 loads x (healthy + inner and outer pits of the four CWRU diameters x 2 slip seeds)
-    assert recipe.n_tasks == 3 * 3 * (1 + 2 * 2 * len(CWRU_PIT_WIDTHS_MM)) == 153
+    recipe = parse_recipe(target_recipe("skf-6205", CWRU_HZ, 12000.0, seeds=(1, 2)))
+    # 3 speeds x 3 loads x 4 rotating loads x (healthy + inner and outer pits of the four CWRU diameters x 2 slip
+    # seeds)
+    n_rot = len(ROTATING_LOADS)
+    assert recipe.n_tasks == 3 * 3 * n_rot * (1 + 2 * 2 * len(CWRU_PIT_WIDTHS_MM)) == 612
     kinds = Counter(t.conditions.get("defect", "none") for t in recipe.tasks)
-    assert kinds == {"none": 9, "inner": 72, "outer": 72}
+    assert kinds == {"none": 9 * n_rot, "inner": 72 * n_rot, "outer": 72 * n_rot}
     seeds = {k: sorted({t.conditions["seed"] for t in recipe.tasks if t.conditions.get("defect", "none") == k})
              for k in kinds}
     assert seeds == {"none": [1], "inner": [1, 2], "outer": [1, 2]}  # a healthy run has no slip to draw
+    assert parse_recipe(target_recipe("skf-6205", CWRU_HZ, 12000.0)).n_tasks == 612 // 2 + 9 * n_rot // 2
     speeds = sorted({t.conditions["shaft_hz"] for t in recipe.tasks})
     assert speeds == pytest.approx([CWRU_HZ * 0.98, CWRU_HZ, CWRU_HZ * 1.02], abs=1e-4)
     widths = sorted({t.conditions["defect_width_mm"] for t in recipe.tasks if "defect_width_mm" in t.conditions})
@@ -51,6 +58,18 @@ def test_cwru_recipe_is_the_ball_bearing_with_its_pits_around_the_operating_poin
             assert rig.shortest_defect_passage_s() / rig.macro_step_s >= STEPS_PER_DEFECT - 1e-9
             assert rig.radial_load_n == pytest.approx(1e3 * cond["load_kn"])
             assert b.random_slip == 0.01 and rig.seed == cond["seed"]  # docs/faults.md §2.1
+        # the rotating loads: unbalance force M e_u Ω² and 2x misalignment force as fractions of the static load
+        omega = 2 * math.pi * CWRU_HZ
+        u = rig.rotor_mass_kg * rig.unbalance_eccentricity_m * omega ** 2 / rig.radial_load_n
+        m = rig.misalignment_force_n / rig.radial_load_n
+        assert min(abs(u - a) + abs(m - b) for a, b in ROTATING_LOADS) < 1e-6
+        assert rig.pack()[kr.G_UNBALANCE] == pytest.approx(rig.rotor_mass_kg * rig.unbalance_eccentricity_m)
+        assert cond["unbalance_um"] == pytest.approx(1e6 * rig.unbalance_eccentricity_m)
+    pairs = Counter((round(t.conditions["unbalance_um"] * 1e-6 * 5.0 * (2 * math.pi * CWRU_HZ) ** 2
+                           / (1e3 * t.conditions["load_kn"]), 6), round(t.conditions["misalignment_n"]
+                                                                       / (1e3 * t.conditions["load_kn"]), 6))
+                    for t in recipe.tasks)
+    assert set(pairs) == set(ROTATING_LOADS) and len(set(pairs.values())) == 1  # every run at every rotating load
 
 
 def test_outer_pit_angles_elements_and_a_roller_bearing_target():
@@ -58,7 +77,7 @@ def test_outer_pit_angles_elements_and_a_roller_bearing_target():
                          elements=True)
     recipe = parse_recipe(text)
     kinds = Counter(t.conditions.get("defect", "none") for t in recipe.tasks)
-    assert kinds == {"none": 3, "inner": 6, "outer": 12, "element": 6}
+    assert kinds == {"none": 3 * 4, "inner": 3 * 4, "outer": 6 * 4, "element": 3 * 4}
     assert sorted({t.conditions.get("defect_angle_deg") for t in recipe.tasks if t.conditions.get("defect") == "outer"}) \
         == [0.0, 30.0]
     # the rig's output rate is the machine's, and the step an integer fraction of it
@@ -77,7 +96,10 @@ def test_outer_pit_angles_elements_and_a_roller_bearing_target():
 
 
 @pytest.mark.parametrize("kw, match", [({"widths_mm": (0.0,)}, "widths_mm"), ({"loads_kn": ()}, "loads_kn"),
-                                       ({"speed_spread": 0.5}, "speed_spread"), ({"depth_um": 0.0}, "depth_um")])
+                                       ({"speed_spread": 0.5}, "speed_spread"), ({"depth_um": 0.0}, "depth_um"),
+                                       ({"rotating_loads": ()}, "rotating_loads"),
+                                       ({"rotating_loads": ((0.5,),)}, "rotating_loads"),
+                                       ({"rotating_loads": ((3.0, 0.0),)}, "unbalance")])
 def test_recipe_bad_input(kw, match):
     with pytest.raises(InputError, match=match):
         target_recipe("skf-6205", CWRU_HZ, 12000.0, **kw)
@@ -117,3 +139,63 @@ def test_path_invariant_features_ignore_the_path_and_keep_the_envelope_lines():
     with pytest.raises(InputError, match="feature_set"):
         WavinessFeatures(bearing="skf-6205", feature_set="some").fit(table)
     assert math.isfinite(F["kurtosis"].iloc[0])
+
+
+def _small_rig(**kw):
+    return RigModel.from_dict({**SMALL_MACHINE, "output_rate_hz": 12000.0, "bearing": {"geometry": "skf-6205"},
+                               "duration_s": 1.0, **kw})
+
+
+def _line(x, fs, f_hz):
+    """Complex amplitude of ``x`` at ``f_hz`` over whole periods [units of x]."""
+    n = int(round(int(f_hz * x.size / fs) / f_hz * fs))
+    t = np.arange(n) / fs
+    return 2.0 * np.mean(x[:n] * np.exp(-2j * np.pi * f_hz * t))
+
+
+@pytest.mark.parametrize("u, m", [(0.5, 0.0), (0.0, 0.5)])
+def test_rotating_loads_are_the_closed_form_forces(u, m):
+    """The unbalance force M e_u Ω² (docs/model.md §2.5) at shaft rate and the misalignment force F_m at twice it,
+    circular (same amplitude in x and z): below the rotor–bearing resonance the DE bearing carries half of each
+    (the NDE bearing has the same geometry), to the dynamic amplification 1/(1 − (kΩ)²/ω_n²) of the k-th
+    harmonic (rotor–bearing mode near 0.56 kHz: 0.3 % at Ω, 1.1 % at 2Ω)."""
+    P = 500.0
+    fields_ = rotating_load_fields(u, m, P, SMALL_MACHINE["rotor_mass_kg"], CWRU_HZ)
+    assert fields_["unbalance_um"] * 1e-6 * 5.0 * (2 * math.pi * CWRU_HZ) ** 2 == pytest.approx(u * P, rel=1e-6)
+    assert fields_["misalignment_n"] == pytest.approx(m * P)
+    res = simulate_rig(_small_rig(), shaft_hz=CWRU_HZ, load_kn=P * 1e-3, channels=["housing_force_z", "housing_force_x"],
+                       **fields_)
+    for k, F in ((1, u * P), (2, m * P)):
+        for ch in ("housing_force_z", "housing_force_x"):
+            a = abs(_line(res.signals[ch], 12000.0, k * CWRU_HZ))
+            # the other harmonic: only the nonlinear contact law's distortion, below 1 % of the static load
+            assert a == pytest.approx(F / 2, rel=0.02, abs=0.01 * P), (k, ch, a)
+
+
+def test_unbalance_modulates_outer_race_impacts_at_shaft_rate():
+    """An outer-race pit in the load zone under a static load gives BPFO in the squared envelope spectrum without
+    shaft-rate sidebands; an unbalance force of half the load adds the line at f_s and the sidebands BPFO ± f_s,
+    spaced by f_s (McFadden & Smith 1984); a 2x misalignment force gives the line at 2 f_s instead."""
+    fs = 12000.0
+    f = bearing_frequencies("skf-6205", CWRU_HZ)
+    P = 500.0
+    found = {}
+    for name, (u, m) in {"static": (0.0, 0.0), "unbalance": (0.5, 0.0), "misaligned": (0.0, 0.5)}.items():
+        res = simulate_rig(_small_rig(), shaft_hz=CWRU_HZ, load_kn=P * 1e-3, defect="outer", defect_width_mm=0.5334,
+                           defect_depth_um=280.0, channels=["housing_force_z"],
+                           **rotating_load_fields(u, m, P, 5.0, CWRU_HZ))
+        x = res.signals["housing_force_z"]
+        freq, ses = squared_envelope_spectrum(x - x.mean(), fs, band=(0.15 * fs, 0.45 * fs))[:2]
+        lines = np.array([CWRU_HZ, 2 * CWRU_HZ, f.bpfo_hz, f.bpfo_hz - CWRU_HZ, f.bpfo_hz + CWRU_HZ])
+        r = line_prominence(freq, ses[None, :], lines, tolerance=0.02, floor_width=4.0, min_bins=2)
+        found[name] = (r["prominence_db"][0], r["found_hz"][0])
+    for name in found:
+        assert found[name][0][2] > 30.0  # BPFO itself, every time
+    static, unb, mis = found["static"][0], found["unbalance"][0], found["misaligned"][0]
+    assert max(static[0], static[3], static[4]) < 12.0
+    assert min(unb[0], unb[3], unb[4]) > 25.0
+    assert mis[1] > 25.0 and mis[0] < 12.0
+    hz = found["unbalance"][1]
+    df = 12000.0 / (x.size - x.size % 2)  # bin spacing of the SES [Hz]
+    assert hz[4] - hz[2] == pytest.approx(CWRU_HZ, abs=1.5 * df) and hz[2] - hz[3] == pytest.approx(CWRU_HZ, abs=1.5 * df)
+    assert hz[0] == pytest.approx(CWRU_HZ, abs=1.5 * df)

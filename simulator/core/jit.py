@@ -33,11 +33,19 @@ DISABLE_JIT_VARIABLE = "NUMBA_DISABLE_JIT"
 _CORE = "racewave.simulator.core."
 
 _B = _CORE + "bearing."
+_V = _CORE + "vehicle."
 
 #: module -> the core modules it imports kernels or constants from (compiled into its own cache entries);
-#: the check follows the table transitively (vehicle -> bearing -> bearing.semi -> bearing.contact -> ...)
+#: the check follows the table transitively (vehicle.step -> bearing -> bearing.semi -> bearing.contact -> ...)
 INLINES = {
-    _CORE + "vehicle": (_CORE + "bearing", _CORE + "zhai"),
+    _CORE + "vehicle": tuple(_V + m for m in ("layout", "laws", "bodies", "track", "de_station", "forces", "step",
+                                             "fir")),
+    _V + "laws": (_V + "layout",),
+    _V + "bodies": (_CORE + "bearing", _V + "layout", _V + "laws"),
+    _V + "track": (_V + "layout", _V + "laws"),
+    _V + "de_station": (_CORE + "bearing", _V + "layout", _V + "laws"),
+    _V + "forces": (_CORE + "bearing", _V + "layout", _V + "laws", _V + "bodies", _V + "track", _V + "de_station"),
+    _V + "step": (_CORE + "bearing", _CORE + "zhai", _V + "layout", _V + "forces", _V + "track", _V + "de_station"),
     _CORE + "rig": (_CORE + "bearing", _CORE + "zhai"),
     _CORE + "bearing": tuple(_B + m for m in ("layout", "faults", "contact", "equations", "substep", "rk4", "semi",
                                              "lateral", "lumped")),

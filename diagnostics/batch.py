@@ -37,7 +37,7 @@ __all__ = ["BatchSettings", "BatchSummary", "score_batch", "score_task", "settin
 #: modules whose source decides a score (the code part of the settings key)
 _ANALYSIS_MODULES = ("scoring.py", "diagnosis.py", "envelope/__init__.py", "envelope/band.py", "envelope/ses.py", "envelope/prewhiten.py",
                      "envelope/kurtogram.py", "envelope/chain.py", "spectra.py", "indicators.py", "harmonics.py",
-                     "kinematics.py", "order.py", "record.py", "features.py", "classify/apply.py", "classify/pipeline.py", "batch.py", "results/__init__.py",
+                     "kinematics.py", "order.py", "order_domain.py", "record.py", "features.py", "classify/apply.py", "classify/pipeline.py", "batch.py", "results/__init__.py",
                      "results/_base.py", "results/verdict.py", "results/analysis.py", "results/score.py", "severity.py",
                      "io/reader.py", "io/checks.py", "io/units.py", "io/_common.py", "io/text.py", "io/wav.py",
                      "io/matlab.py", "io/hdf5.py", "io/npz.py", "io/tdms.py", "io/uff.py")

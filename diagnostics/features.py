@@ -434,35 +434,7 @@ class WavinessFeatures(TransformerMixin, BaseEstimator):
         feats["ppv_over_rms"] = ti["ppv"] / rms_s
 
         f, amp = amplitude_spectrum(x, fs, window="hann", axis=-1)
-        f_max = float(self.max_line_fraction) * fs
-        orders = self.orders_
-        db = lambda r: 20.0 * np.log10(np.maximum(r, _EPS))  # noqa: E731 (amplitude ratio → dB)
-        fam_prom, fam_amp = {}, {}
-        for fam, ks in self._line_groups():
-            ks = np.asarray(list(ks), dtype=float)
-            target = sh * orders[fam] * ks
-            peak, found, prom = self._lines(f, amp, target, f_max)
-            level = db(peak / rms_s[:, None])
-            level[~np.isfinite(peak)] = np.nan
-            fam_prom[fam], fam_amp[fam] = prom, peak
-            for j, k in enumerate(ks.astype(int)):
-                feats[f"{fam}_h{k:02d}_level_db"] = level[:, j]
-                feats[f"{fam}_h{k:02d}_prom_db"] = prom[:, j]
-            if fam in ("wpf", "gmf"):
-                # shaft sidebands of the carrier actually found in each window (q·WPF ± f_s of inner-race
-                # waviness of order qZ ± 1, docs/model.md §7.3; GMF ± f_s of mesh modulation by the rotor),
-                # searched within ±0.25 shaft orders so the carrier never falls in the zone
-                sbp = np.full((n_win, len(ks)), np.nan)
-                for i in range(n_win):
-                    centre = np.where(np.isfinite(found[i]), found[i], target)
-                    t2 = np.concatenate([centre - sh, centre + sh])
-                    tol2 = np.minimum(float(self.tolerance), 0.25 * sh / np.maximum(t2, _EPS))
-                    _, _, p2 = self._lines(f, amp[i:i + 1], t2, f_max, tolerance=tol2)
-                    sbp[i] = np.fmax(p2[0, :len(ks)], p2[0, len(ks):])
-                for j, k in enumerate(ks.astype(int)):
-                    feats[f"{fam}_h{k:02d}_sideband_prom_db"] = sbp[:, j]
-                if fam == "wpf":
-                    feats["wpf_sideband_prom_max_db"] = _nan_reduce(np.nanmax, sbp)
+        fam_prom, fam_amp = self._line_features(feats, f, amp, rms_s, sh, fs)
         var = np.maximum(rms * rms, _EPS)
         energy = {}
         for fam in ("wpf", "rpfo"):
@@ -482,26 +454,72 @@ class WavinessFeatures(TransformerMixin, BaseEstimator):
         ses_fmax = 0.5 * (band[1] - band[0])
         for fam, ks in (("shaft", (1, 2)), ("ftf", (1,)), ("rpfo", (1, 2, 3)), ("wpf", (1, 2, 3))):
             ks = np.asarray(ks, dtype=float)
-            _, _, prom = self._lines(ses_f, ses, sh * orders[fam] * ks, ses_fmax)
+            _, _, prom = self._lines(ses_f, ses, sh * self.orders_[fam] * ks, ses_fmax)
             for j, k in enumerate(ks.astype(int)):
                 feats[f"ses_{fam}_h{k}_prom_db"] = prom[:, j]
         feats["ses_kurtosis"] = _pearson_kurtosis(ses[:, 1:])
-
-        # band energies from the one-sided power spectrum (Parseval on the Hann-weighted spectrum)
-        power = amp ** 2
-        total = np.maximum(power[:, 1:].sum(axis=1), _EPS)
-        e = ORDER_BAND_EDGES
-        for i in range(len(e) - 1):
-            lo, hi = sh * e[i], sh * e[i + 1]
-            m = (f >= lo) & (f < hi)
-            val = 10.0 * np.log10(np.maximum(power[:, m].sum(axis=1) / total, _EPS))
-            feats[f"band_order_{e[i]:g}_{e[i + 1]:g}_db"] = np.full(n_win, np.nan) if hi > 0.5 * fs else val
-        e = HZ_BAND_EDGES
-        for i in range(len(e) - 1):
-            m = (f >= e[i]) & (f < e[i + 1])
-            val = 10.0 * np.log10(np.maximum(power[:, m].sum(axis=1) / total, _EPS))
-            feats[f"band_hz_{e[i]:g}_{e[i + 1]:g}_db"] = np.full(n_win, np.nan) if e[i + 1] > 0.5 * fs else val
+        _band_energy_features(feats, f, amp, sh, fs)
         return feats
+
+    def _line_features(self, feats, f, amp, rms_s, sh, fs):
+        """Level [dB re the window's RMS] and prominence [dB] of every harmonic of every line family in the
+        amplitude spectrum ``(f, amp)``, and the shaft-sideband prominence of the WPF and GMF carriers, into
+        ``feats``; returns ``(prominence, peak amplitude)`` per family."""
+        f_max = float(self.max_line_fraction) * fs
+        orders = self.orders_
+        db = lambda r: 20.0 * np.log10(np.maximum(r, _EPS))  # noqa: E731 (amplitude ratio → dB)
+        fam_prom, fam_amp = {}, {}
+        for fam, ks in self._line_groups():
+            ks = np.asarray(list(ks), dtype=float)
+            target = sh * orders[fam] * ks
+            peak, found, prom = self._lines(f, amp, target, f_max)
+            level = db(peak / rms_s[:, None])
+            level[~np.isfinite(peak)] = np.nan
+            fam_prom[fam], fam_amp[fam] = prom, peak
+            for j, k in enumerate(ks.astype(int)):
+                feats[f"{fam}_h{k:02d}_level_db"] = level[:, j]
+                feats[f"{fam}_h{k:02d}_prom_db"] = prom[:, j]
+            if fam in ("wpf", "gmf"):
+                sbp = self._sideband_prominence(f, amp, found, target, sh, f_max)
+                for j, k in enumerate(ks.astype(int)):
+                    feats[f"{fam}_h{k:02d}_sideband_prom_db"] = sbp[:, j]
+                if fam == "wpf":
+                    feats["wpf_sideband_prom_max_db"] = _nan_reduce(np.nanmax, sbp)
+        return fam_prom, fam_amp
+
+    def _sideband_prominence(self, f, amp, found, target, sh, f_max):
+        """Prominence [dB] (n_win, n_lines) of the stronger shaft sideband of the carrier actually found in
+        each window (q·WPF ± f_s of inner-race waviness of order qZ ± 1, docs/model.md §7.3; GMF ± f_s of mesh
+        modulation by the rotor), searched within ±0.25 shaft orders so the carrier never falls in the zone."""
+        n_win, n_lines = found.shape
+        sbp = np.full((n_win, n_lines), np.nan)
+        for i in range(n_win):
+            centre = np.where(np.isfinite(found[i]), found[i], target)
+            t2 = np.concatenate([centre - sh, centre + sh])
+            tol2 = np.minimum(float(self.tolerance), 0.25 * sh / np.maximum(t2, _EPS))
+            _, _, p2 = self._lines(f, amp[i:i + 1], t2, f_max, tolerance=tol2)
+            sbp[i] = np.fmax(p2[0, :n_lines], p2[0, n_lines:])
+        return sbp
+
+
+def _band_energy_features(feats, f, amp, sh, fs):
+    """Band energies [dB re the total] from the one-sided power spectrum (Parseval on the Hann-weighted
+    spectrum) in the shaft-order bands :data:`ORDER_BAND_EDGES` and the fixed bands :data:`HZ_BAND_EDGES` [Hz]
+    into ``feats``; NaN for a band beyond Nyquist."""
+    n_win = amp.shape[0]
+    power = amp ** 2
+    total = np.maximum(power[:, 1:].sum(axis=1), _EPS)
+    e = ORDER_BAND_EDGES
+    for i in range(len(e) - 1):
+        lo, hi = sh * e[i], sh * e[i + 1]
+        m = (f >= lo) & (f < hi)
+        val = 10.0 * np.log10(np.maximum(power[:, m].sum(axis=1) / total, _EPS))
+        feats[f"band_order_{e[i]:g}_{e[i + 1]:g}_db"] = np.full(n_win, np.nan) if hi > 0.5 * fs else val
+    e = HZ_BAND_EDGES
+    for i in range(len(e) - 1):
+        m = (f >= e[i]) & (f < e[i + 1])
+        val = 10.0 * np.log10(np.maximum(power[:, m].sum(axis=1) / total, _EPS))
+        feats[f"band_hz_{e[i]:g}_{e[i + 1]:g}_db"] = np.full(n_win, np.nan) if e[i + 1] > 0.5 * fs else val
 
 
 def _nan_reduce(fn, a):

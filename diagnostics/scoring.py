@@ -22,6 +22,7 @@ The result is a frozen :class:`~diagnostics.results.ScoreResult` (``to_dict()`` 
 """
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -42,8 +43,8 @@ from .routes import (DEFAULT_ROUTES, FUSED_ROUTES, ROUTE_DESCRIPTIONS, ROUTES, a
                      tapered_spectrum, usable_band, velocity_rms_from_spectrum)
 from .severity import ASSETS, asset_from_metadata, assess_severity
 from .spectra import amplitude_spectrum, check_signal
-from .order import read_speed_profile, resample_to_angle, shaft_angle, shaft_phase, tacho_pulse_times
-from .speed import DEFAULT_SEARCH, estimate_speed_ramp, refine_shaft_speed, resolve_speed
+from .order_domain import order_domain
+from .speed import DEFAULT_SEARCH, resolve_speed
 
 __all__ = ["score_record", "analyse_signal", "speed_from_metadata", "accelerometer_channels"]
 
@@ -51,7 +52,6 @@ _RPM_KEYS = ("rpm", "shaft_rpm", "speed_rpm")
 _HZ_KEYS = ("shaft_hz", "speed_hz", "rate")
 _NOT_ACCELEROMETER = ("tacho", "tach", "keyphasor", "key", "rpm", "speed", "trigger", "pulse", "encoder")
 _N_FAMILIES = 3  # BPFO, BPFI, 2xBSF: the location families a verdict can name
-_PROFILE_SPREAD = 0.15  # speed range [-] the tacholess phase band follows
 
 
 def speed_from_metadata(metadata) -> float | None:
@@ -247,73 +247,6 @@ def analyse_signal(x, fs, bearing, shaft_hz, *, n_harmonics=5, n_raw_harmonics=1
             "diagnosis": diagnose(Evidence((ch.evidence,)), rules)}
 
 
-def _profile(record, data, x0, fs, speed, *, tacho, pulses_per_rev, speed_profile, raw):
-    """(angle [rad], speed [Hz] per sample, source) of the shaft from a tacho, a profile or the 1x phase."""
-    n = x0.size
-    if tacho is not None:
-        t = data[_pick_channel(record, tacho)]
-        pulses = tacho_pulse_times(t, fs)
-        angle = shaft_angle(n, fs, pulse_times=pulses, pulses_per_rev=int(pulses_per_rev))
-        return angle, np.gradient(angle) * fs / (2 * np.pi), "tacho"
-    if speed_profile is not None:
-        hz = read_speed_profile(speed_profile, n, fs) if isinstance(speed_profile, (str, Path)) \
-            else check_signal(speed_profile, -1, name="speed_profile")
-        if hz.shape != (n,):
-            raise InputError(f"speed_profile must give the speed at each of the {n} samples, got shape {hz.shape}")
-        return shaft_angle(n, fs, speed_hz=hz), hz, "file"
-    f, amp = raw
-    best = None
-    for k in (1, 2):  # the shaft harmonic that stands out most from its band carries the phase
-        band = (f >= k * speed.shaft_hz * (1 - _PROFILE_SPREAD)) & (f <= k * speed.shaft_hz * (1 + _PROFILE_SPREAD))
-        if (1 + _PROFILE_SPREAD) * k * speed.shaft_hz >= fs / 2 or band.sum() < 8:
-            break
-        contrast = float(np.sum(amp[band] ** 2) / (band.sum() * np.median(amp[band]) ** 2 + np.finfo(float).tiny))
-        if best is None or contrast > best[1]:
-            best = (k, contrast)
-    if best is None:
-        return None, None, None
-    angle, hz = shaft_phase(x0, fs, speed.shaft_hz, harmonic=best[0], spread=_PROFILE_SPREAD)
-    return angle, hz, "estimated"
-
-
-def _steady_shaft_line(raw, shaft_hz, fs, tolerance, *, alpha=1e-3):
-    """A shaft harmonic (1x or 2x) that shows a steady speed by itself: its peak bin stands out of the
-    ``±_PROFILE_SPREAD`` band (periodogram of Gaussian noise: exponential, so a peak ``r`` times the band's
-    median power has probability ``2^-r`` per bin; Bonferroni over the band's bins at ``alpha``), and at
-    least half the band's power above its median sits within two bins of the peak (the window's main
-    lobe: a speed drifting by more than the tolerance would spread it over many bins). Only harmonics whose
-    two bins are finer than ``tolerance`` [-] of their frequency can tell."""
-    f, amp = raw
-    for k in (1, 2):
-        if 2.0 * (f[1] - f[0]) > tolerance * k * shaft_hz:
-            continue
-        lo, hi = k * shaft_hz * (1 - _PROFILE_SPREAD), k * shaft_hz * (1 + _PROFILE_SPREAD)
-        if hi >= fs / 2:
-            break
-        band = np.flatnonzero((f >= lo) & (f <= hi))
-        if band.size < 8:
-            break
-        p = amp[band] ** 2
-        med = float(np.median(p))
-        i = int(np.argmax(p))
-        if not med > 0 or p[i] / med <= np.log(band.size / alpha) / np.log(2.0):
-            continue
-        excess = np.clip(p - med, 0.0, None)
-        if excess[max(0, i - 2):i + 3].sum() >= 0.5 * excess.sum():
-            return True
-    return False
-
-
-def _order_track(x, fs, angle, samples_per_rev, *, quick=False):
-    """``x`` at equal shaft angles; ``quick`` interpolates linearly (enough for the shaft comb's low orders,
-    a tenth of the cubic spline's cost) to check a tacholess profile before the real resampling."""
-    if quick:
-        grid = angle[0] + 2 * np.pi * np.arange(int((angle[-1] - angle[0]) / (2 * np.pi) * samples_per_rev))
-        return np.interp(grid / samples_per_rev, angle, x)
-    y, spr = resample_to_angle(x, fs, angle=angle, samples_per_rev=samples_per_rev)
-    return y
-
-
 def _check_speed(geometry, shaft_hz, n, fs, what):
     """Plausibility of a speed against the record: the envelope/harmonic analysis needs the inner-race line
     (the highest fundamental, BPFI) below Nyquist and a record long enough to resolve the cage frequency
@@ -443,89 +376,19 @@ def score_record(record, bearing, shaft_hz=None, *, estimate_speed=None, speed_s
     fs_hz = float(record.fs_hz)
     x0 = check_signal(data[idx[0]], -1)
 
-    given = None if shaft_hz is None else check_range("shaft_hz", shaft_hz, 0.0, 1e4, low_open=True, unit="Hz")
-    meta_hz = speed_from_metadata(record.metadata)
-    est_range = _estimate_range(estimate_speed, given if given is not None else meta_hz)
-    if given is None and meta_hz is None and est_range is None:
-        raise InputError("shaft speed unknown: give shaft_hz (--rpm/--shaft-hz) or estimate_speed")
-    for hz, what in ((given, "--rpm/--shaft-hz"), (meta_hz, "the record's stored speed")):
-        if hz is not None:
-            _check_speed(geometry, hz, x0.size, fs_hz, what)
-    raw0 = amplitude_spectrum(x0, fs_hz)
-    speed, speed_warnings = resolve_speed(*raw0, given_hz=given, record_hz=meta_hz, estimate_hz=est_range,
-                                          search=speed_search, tolerance=tolerance)
-    warnings.extend(speed_warnings)
+    speed, raw0 = _first_speed(record, geometry, x0, fs_hz, shaft_hz, estimate_speed, speed_search, tolerance,
+                               warnings)
     n_rev = speed.shaft_hz * x0.size / fs_hz
-    angle = None
     if tacho is not None or speed_profile is not None or (speed.source not in ("refined",) and n_rev >= 30):
-        angle, prof, prof_src = _profile(record, data, x0, fs_hz, speed, tacho=tacho, pulses_per_rev=pulses_per_rev,
-                                         speed_profile=speed_profile, raw=raw0)
-        tacholess = tacho is None and speed_profile is None
-        search = max(speed_search, 2 * tolerance)
-        z_t = refine_shaft_speed(*raw0, speed.shaft_hz, search=search).z if tacholess else None
-        use = False
-        z_phase = -np.inf
-        if angle is not None:
-            lo_hz, hi_hz = np.percentile(prof, [2.5, 97.5], overwrite_input=True)  # prof is not needed after
-            mean_hz = float((angle[-1] - angle[0]) / (2 * np.pi) / ((x0.size - 1) / fs_hz))
-            variation = float((hi_hz - lo_hz) / mean_hz)
-            spr = max(16, 2 * int(round(0.5 * fs_hz / mean_hz)))
-            use = variation > tolerance
-            if use and prof_src == "estimated":  # a tacholess profile must sharpen the shaft comb to be used
-                y0 = _order_track(x0, fs_hz, angle, spr, quick=True)
-                f_o, a_o = amplitude_spectrum(y0, spr * mean_hz)
-                fit_o = refine_shaft_speed(f_o, a_o, mean_hz, search=search)
-                use = fit_o.supported and fit_o.z > max(z_t, 0.0)
-                z_phase = fit_o.z if use else -np.inf
-                del y0, f_o, a_o
-        steady = prof_src == "estimated" and not use and _steady_shaft_line(raw0, speed.shaft_hz, fs_hz, tolerance)
-        if tacholess and not use:  # a phase profile that is not used (tacholess: nothing reads it) need not live on
-            angle = prof = None
-        if tacholess and not steady:
-            # the speed ramp that sharpens the whole shaft comb (where no single harmonic is strong enough to
-            # follow, or where it sharpens the comb more than the harmonic's phase does); not where a sharp
-            # shaft line shows a steady speed by itself
-            ramp = estimate_speed_ramp(x0, fs_hz, speed.shaft_hz, spread=_PROFILE_SPREAD, search=search)
-            if ramp.supported and ramp.z > max(z_t, z_phase, 0.0) and abs(ramp.slope) > tolerance:
-                angle, prof, prof_src = ramp.angle, ramp.speed_hz, "ramp"
-                mean_hz = ramp.shaft_hz
-                variation = abs(ramp.slope)
-                spr = max(16, 2 * int(round(0.5 * fs_hz / mean_hz)))
-                use = True
-            ramp = None  # its angle and speed are a record's worth each
-        if angle is not None:
-            if use:
-                from dataclasses import replace as _replace
-
-                what = {"tacho": "a tacho channel", "file": "the speed-profile file",
-                        "estimated": "the phase of a shaft harmonic (tacholess)",
-                        "ramp": "a speed ramp fitted to the shaft-harmonic comb (tacholess)"}[prof_src]
-                warnings.append(f"the shaft speed varies by {100 * variation:.1f} % within the record (from {what}): "
-                                f"analysed in the order domain, {spr} samples per revolution at the mean "
-                                f"{mean_hz:.3f} Hz")
-                speed = _replace(speed, shaft_hz=mean_hz, source="tacho" if prof_src == "tacho" else "profile",
-                                 description=f"mean of the speed profile from {what}; varies by "
-                                             f"{100 * variation:.1f} % (order domain)",
-                                 variation=variation, varying=True, profile_source=prof_src)
-                data = np.stack([_order_track(check_signal(data[i], -1), fs_hz, angle, spr) if i in idx
-                                 else np.zeros(1) for i in range(data.shape[0])], axis=0) \
-                    if len(idx) == data.shape[0] else None
-                if data is None:
-                    tracked = {i: _order_track(check_signal(np.asarray(record.data[i], float), -1), fs_hz, angle, spr)
-                               for i in idx}
-                    m = min(v.size for v in tracked.values())
-                    data = np.zeros((max(idx) + 1, m))
-                    for i, v in tracked.items():
-                        data[i] = v[:m]
-                fs_hz = spr * mean_hz
-                x0 = data[idx[0]]
-                raw0 = amplitude_spectrum(x0, fs_hz)
-            else:
-                from dataclasses import replace as _replace
-
-                if not tacholess:  # a tacholess estimate that was not used says nothing
-                    speed = _replace(speed, variation=variation, profile_source=prof_src)
-        angle = prof = None  # a record's worth each: not needed beyond here
+        tacho_index = None if tacho is None else _pick_channel(record, tacho)
+        speed, tracked = order_domain(record, data, idx, x0, fs_hz, speed, raw0, warnings, tacho_index=tacho_index,
+                                      pulses_per_rev=pulses_per_rev, speed_profile=speed_profile,
+                                      speed_search=speed_search, tolerance=tolerance)
+        if tracked is not None:
+            data, fs_hz = tracked
+            tracked = None
+            x0 = data[idx[0]]
+            raw0 = amplitude_spectrum(x0, fs_hz)
     shaft = speed.shaft_hz
     _check_speed(geometry, shaft, x0.size, fs_hz, "the speed used")
     fr = geometry.frequencies(shaft)
@@ -539,14 +402,7 @@ def score_record(record, bearing, shaft_hz=None, *, estimate_speed=None, speed_s
     def zone_of(v):
         return None if (v is None or asset != "fixed") else iso20816_zone(v, group=iso_group, support=iso_support)
 
-    route_names = DEFAULT_ROUTES if routes is None else tuple(routes)
-    bad = [r for r in route_names if r not in ROUTES]
-    if bad:
-        raise InputError(f"unknown routes {bad}; allowed {list(ROUTES)}")
-    n_fused = max(1, len([r for r in route_names if r in FUSED_ROUTES]))
-    n_tests = n_fused * len(idx) * _N_FAMILIES * n_harmonics
-    p_line = line_false_alarm(rules.false_alarm, n_tests)
-    p_raw = line_false_alarm(rules.false_alarm, len(idx) * _N_FAMILIES * n_raw_harmonics)
+    route_names, p_line, p_raw = _line_false_alarms(routes, rules, len(idx), n_harmonics, n_raw_harmonics)
     chans = []
     first_raw = [raw0]  # the first channel's spectrum is handed to its analysis, which frees it once used
     del raw0
@@ -559,13 +415,58 @@ def score_record(record, bearing, shaft_hz=None, *, estimate_speed=None, speed_s
                                       route_names=route_names))
     for c in chans:
         warnings.extend(f"{c.name}: {q}" for q in c.quality.findings)
+    diag, lead, severity, per_channel = _verdict(chans, rules, speed, geometry, asset=asset, iso_note=iso_note,
+                                                 baseline=baseline)
+    return ScoreResult(
+        record=record.source or "", channel=lead.name, fs_hz=fs_hz, n_samples=int(x0.size), bearing=geometry,
+        frequencies=fr, speed=speed, indicators=lead.indicators, envelope=lead.envelope,
+        harmonics=_harmonic_lines(lead.table), diagnosis=diag, severity=severity, quality=lead.quality,
+        channels=per_channel, warnings=tuple(warnings), rules=rules.to_dict(), gear_teeth=gear_teeth,
+        spectra=lead.spectra)
+
+
+def _first_speed(record, geometry, x0, fs_hz, shaft_hz, estimate_speed, speed_search, tolerance, warnings):
+    """The shaft speed from the given, stored or estimated one refined on the first channel's amplitude
+    spectrum (:func:`diagnostics.speed.resolve_speed`), and that spectrum ``(f [Hz], amplitude [U])``; the
+    speed's warnings are appended to ``warnings``."""
+    given = None if shaft_hz is None else check_range("shaft_hz", shaft_hz, 0.0, 1e4, low_open=True, unit="Hz")
+    meta_hz = speed_from_metadata(record.metadata)
+    est_range = _estimate_range(estimate_speed, given if given is not None else meta_hz)
+    if given is None and meta_hz is None and est_range is None:
+        raise InputError("shaft speed unknown: give shaft_hz (--rpm/--shaft-hz) or estimate_speed")
+    for hz, what in ((given, "--rpm/--shaft-hz"), (meta_hz, "the record's stored speed")):
+        if hz is not None:
+            _check_speed(geometry, hz, x0.size, fs_hz, what)
+    raw0 = amplitude_spectrum(x0, fs_hz)
+    speed, speed_warnings = resolve_speed(*raw0, given_hz=given, record_hz=meta_hz, estimate_hz=est_range,
+                                          search=speed_search, tolerance=tolerance)
+    warnings.extend(speed_warnings)
+    return speed, raw0
+
+
+def _line_false_alarms(routes, rules, n_channels, n_harmonics, n_raw_harmonics):
+    """The routes to run, and the false-alarm probability [-] of one line in an envelope spectrum and in the
+    raw spectrum: the record's ``rules.false_alarm`` shared (Bonferroni) by every fused route, channel,
+    location family and harmonic searched."""
+    route_names = DEFAULT_ROUTES if routes is None else tuple(routes)
+    bad = [r for r in route_names if r not in ROUTES]
+    if bad:
+        raise InputError(f"unknown routes {bad}; allowed {list(ROUTES)}")
+    n_fused = max(1, len([r for r in route_names if r in FUSED_ROUTES]))
+    n_tests = n_fused * n_channels * _N_FAMILIES * n_harmonics
+    p_line = line_false_alarm(rules.false_alarm, n_tests)
+    p_raw = line_false_alarm(rules.false_alarm, n_channels * _N_FAMILIES * n_raw_harmonics)
+    return route_names, p_line, p_raw
+
+
+def _verdict(chans, rules, speed, geometry, *, asset, iso_note, baseline):
+    """The diagnosis over every channel's evidence, the channel that carried it, its severity and the
+    per-channel results (each channel's own diagnosis where there are several)."""
     diag = diagnose(Evidence(tuple(c.evidence for c in chans)), rules)
     if speed.varying:
-        from dataclasses import replace as _replace
-
-        diag = _replace(diag, reason=diag.reason + f" (order domain: the speed varied {100 * speed.variation:.1f} %)")
+        diag = replace(diag, reason=diag.reason + f" (order domain: the speed varied {100 * speed.variation:.1f} %)")
         for c in chans:
-            c.envelope = _replace(c.envelope, order_domain=True)
+            c.envelope = replace(c.envelope, order_domain=True)
     lead = next((c for c in chans if c.name == diag.channel), chans[0])
     ratio = None
     if baseline is not None:
@@ -577,9 +478,4 @@ def score_record(record, bearing, shaft_hz=None, *, estimate_speed=None, speed_s
         ChannelResult(channel=c.name, indicators=c.indicators, envelope=c.envelope, quality=c.quality,
                       diagnosis=diag if len(chans) == 1 else diagnose(Evidence((c.evidence,)), rules))
         for c in chans)
-    return ScoreResult(
-        record=record.source or "", channel=lead.name, fs_hz=fs_hz, n_samples=int(x0.size), bearing=geometry,
-        frequencies=fr, speed=speed, indicators=lead.indicators, envelope=lead.envelope,
-        harmonics=_harmonic_lines(lead.table), diagnosis=diag, severity=severity, quality=lead.quality,
-        channels=per_channel, warnings=tuple(warnings), rules=rules.to_dict(), gear_teeth=gear_teeth,
-        spectra=lead.spectra)
+    return diag, lead, severity, per_channel

@@ -203,7 +203,6 @@ def load_windows(path, *, channel=None, snr_db=None, n_noise=1, noise_seed=0, ru
         Hash the file (sidecar provenance); off for speed in studies.
     """
     from racewave.diagnostics.io import schema as S
-    from racewave.diagnostics.io.dataset import open_dataset
 
     path = Path(path)
     snrs = [None] if snr_db is None else list(np.atleast_1d(np.asarray(snr_db, dtype=object)))
@@ -216,6 +215,68 @@ def load_windows(path, *, channel=None, snr_db=None, n_noise=1, noise_seed=0, ru
         raise InputError(f"n_noise must be a positive integer, got {n_noise!r}")
     if isinstance(channel, (list, tuple)) and not channel:
         raise InputError("channel list is empty; give one channel name or several")
+    src = _read_runs(path, channel, runs, window_length_s, window_overlap)
+    cond, ok, chs, length, hop, fs, attrs = src.cond, src.ok, src.channels, src.length, src.hop, src.fs, src.attrs
+    bearing = bearing or src.bearing
+    if not np.all(np.isfinite(cond.loc[ok, "shaft_hz"].to_numpy(float))):
+        raise InputError(f"{path}: some ok runs lack shaft_hz; the features need the shaft speed")
+    starts = np.arange(0, src.signals.shape[-1] - length + 1, hop)
+    if noise_reference not in ("run", "healthy"):
+        raise InputError(f"noise_reference must be 'run' or 'healthy', got {noise_reference!r}")
+    ref_rms = {}
+    if noise_reference == "healthy" and any(v is not None for v in snrs):
+        ref_rms = _healthy_reference_rms(path, cond, ok, chs, src.scale)
+    windows, rows = _noisy_windows(src.signals, cond, ok, snrs, n_noise, noise_seed, starts, length, ref_rms)
+    shaft = np.array([row["shaft_hz"] for row in rows], dtype=float)
+    table = window_table(np.stack(windows), fs, shaft)
+    meta = pd.DataFrame(rows)
+    meta["is_multiple_of_Z"] = meta["is_multiple_of_Z"].astype(int)
+    info = {
+        "path": str(path),
+        "sha256": dataset_sha256(path) if compute_hash else "",
+        "dataset_checksum": attrs.get(S.ATTR_CHECKSUM, ""),
+        "recipe_toml": attrs.get(S.ATTR_RECIPE, ""),
+        "recipe_sha256": attrs.get(S.ATTR_RECIPE_SHA256, ""),
+        "recipe_name": attrs.get(S.ATTR_RECIPE_NAME, ""),
+        "model": src.model,
+        "fs_hz": float(fs),
+        "channel": chs[0] if len(chs) == 1 else chs,
+        "channel_units": src.units[0] if len(chs) == 1 else src.units,
+        "window_length_s": length / fs,
+        "window_overlap": 1.0 - hop / length,
+        "bearing": bearing,
+        "pinion_teeth": src.teeth,
+        "sensor_model": attrs.get(S.ATTR_SENSOR, "{}"),
+        "snr_db_added": [None if s is None else float(s) for s in snrs],
+        "noise_reference": noise_reference,
+    }
+    return WindowSet(table, meta, info)
+
+
+@dataclass(frozen=True)
+class _Runs:
+    """The ok runs of a dataset that :func:`load_windows` reads, with their signals in m/s²."""
+
+    cond: pd.DataFrame        # the condition table (every run)
+    ok: np.ndarray            # the runs read [-]
+    channels: list            # their channel names
+    units: list               # the channels' stored units
+    scale: np.ndarray         # (channel, 1): stored unit -> m/s² [-]
+    length: int               # window length [samples]
+    hop: int                  # window hop [samples]
+    fs: float                 # sampling rate [Hz]
+    attrs: dict               # the dataset's attributes
+    model: str                # the simulator model that wrote it
+    bearing: str | None       # the bearing its configuration implies
+    teeth: int | None         # pinion teeth, None without a gear [-]
+    signals: np.ndarray       # (run, [channel,] sample) [m/s²]
+
+
+def _read_runs(path, channel, runs, window_length_s, window_overlap):
+    """The ok runs (``runs`` of them, if given) and channels of a complete dataset (:class:`_Runs`)."""
+    from racewave.diagnostics.io import schema as S
+    from racewave.diagnostics.io.dataset import open_dataset
+
     with open_dataset(path) as ds:
         if not ds.complete:
             raise InputError(f"{path} is not complete (interrupted generation); finish it with --resume")
@@ -234,41 +295,52 @@ def load_windows(path, *, channel=None, snr_db=None, n_noise=1, noise_seed=0, ru
         units = [ds.channel_units[ds.channels.index(c)] for c in chs]
         scale = np.array([9.80665 if u == "g" else 1.0 for u in units])[:, None]
         length, hop = ds.window_spec(window_length_s, window_overlap)
-        fs = ds.fs_hz
         attrs = ds.attrs
         model = attrs.get(S.ATTR_MODEL, "")
-        auto_bearing, teeth = _infer_bearing_and_gear(cond, model)
-        bearing = bearing or auto_bearing
+        bearing, teeth = _infer_bearing_and_gear(cond, model)
         sig = ds.signals(ok, chs) * scale[None, :, :]
         if len(chs) == 1:
             sig = sig[:, 0, :]
-    if not np.all(np.isfinite(cond.loc[ok, "shaft_hz"].to_numpy(float))):
-        raise InputError(f"{path}: some ok runs lack shaft_hz; the features need the shaft speed")
-    starts = np.arange(0, sig.shape[-1] - length + 1, hop)
-    if noise_reference not in ("run", "healthy"):
-        raise InputError(f"noise_reference must be 'run' or 'healthy', got {noise_reference!r}")
+        return _Runs(cond=cond, ok=ok, channels=chs, units=units, scale=scale, length=length, hop=hop, fs=ds.fs_hz,
+                     attrs=attrs, model=model, bearing=bearing, teeth=teeth, signals=sig)
+
+
+def _healthy_reference_rms(path, cond, ok, chs, scale):
+    """``{run: RMS}`` [m/s²] of the dataset's healthy runs at the nominal speed nearest each ok run's (a
+    fixed sensor noise floor for ``noise_reference="healthy"``); per channel for several channels."""
+    from racewave.diagnostics.io import schema as S
+    from racewave.diagnostics.io.dataset import open_dataset
+
+    speed_all, _ = _nominal_speed(cond)
+    healthy = (cond["label"].to_numpy() == "healthy") & (cond["status"].to_numpy() == S.STATUS_OK)
+    if not healthy.any():
+        raise InputError(f"{path} has no healthy runs to refer the SNR to (noise_reference='healthy')")
+    with open_dataset(path) as ds:
+        h_runs = cond.index[healthy].to_numpy()
+        h_sig = ds.signals(h_runs, chs) * scale[None, :, :]
+    h_rms = h_sig.std(axis=-1)  # (run, channel)
+    h_speed = speed_all[healthy]
+    pos = {r: k for k, r in enumerate(cond.index)}
     ref_rms = {}
-    if noise_reference == "healthy" and any(v is not None for v in snrs):
-        speed_all, _ = _nominal_speed(cond)
-        healthy = (cond["label"].to_numpy() == "healthy") & (cond["status"].to_numpy() == S.STATUS_OK)
-        if not healthy.any():
-            raise InputError(f"{path} has no healthy runs to refer the SNR to (noise_reference='healthy')")
-        with open_dataset(path) as ds:
-            h_runs = cond.index[healthy].to_numpy()
-            h_sig = ds.signals(h_runs, chs) * scale[None, :, :]
-        h_rms = h_sig.std(axis=-1)  # (run, channel)
-        h_speed = speed_all[healthy]
-        pos = {r: k for k, r in enumerate(cond.index)}
-        for r in ok:
-            sp = speed_all[pos[r]]
-            near = h_speed[np.argmin(np.abs(h_speed - sp))]
-            ref = h_rms[h_speed == near].mean(axis=0)
-            ref_rms[int(r)] = ref[0] if len(chs) == 1 else ref
+    for r in ok:
+        sp = speed_all[pos[r]]
+        near = h_speed[np.argmin(np.abs(h_speed - sp))]
+        ref = h_rms[h_speed == near].mean(axis=0)
+        ref_rms[int(r)] = ref[0] if len(chs) == 1 else ref
+    return ref_rms
+
+
+#: condition columns every window row carries
+_WINDOW_COLUMNS = ("run", "group_id", "label", "race", "wavenumber", "amplitude_um", "is_multiple_of_Z",
+                   "wavenumber_class", "shaft_hz", "speed_kmh", "load_kn", "seed", "replicate", "kind", "defect",
+                   "defect_width_mm", "spectrum_rms_um")
+
+
+def _noisy_windows(sig, cond, ok, snrs, n_noise, noise_seed, starts, length, ref_rms):
+    """The windows of every run, SNR and noise realisation (noise streams spawned per (run, SNR,
+    realisation) from ``noise_seed``), and one metadata row per window."""
     root = np.random.SeedSequence(int(noise_seed))
     windows, rows = [], []
-    keep = ["run", "group_id", "label", "race", "wavenumber", "amplitude_um", "is_multiple_of_Z",
-            "wavenumber_class", "shaft_hz", "speed_kmh", "load_kn", "seed", "replicate", "kind", "defect",
-            "defect_width_mm", "spectrum_rms_um"]
     for i, r in enumerate(ok):
         c = cond.loc[r]
         for si, snr in enumerate(snrs):
@@ -281,33 +353,10 @@ def load_windows(path, *, channel=None, snr_db=None, n_noise=1, noise_seed=0, ru
                                          reference_rms=ref_rms.get(int(r)))
                 for j, s in enumerate(starts):
                     windows.append(x[..., s:s + length])
-                    row = {name: (int(r) if name == "run" else c.get(name, np.nan)) for name in keep}
+                    row = {name: (int(r) if name == "run" else c.get(name, np.nan)) for name in _WINDOW_COLUMNS}
                     row.update(window=j, snr_db=np.nan if snr is None else float(snr), noise_realisation=k)
                     rows.append(row)
-    shaft = np.array([row["shaft_hz"] for row in rows], dtype=float)
-    table = window_table(np.stack(windows), fs, shaft)
-    meta = pd.DataFrame(rows)
-    meta["is_multiple_of_Z"] = meta["is_multiple_of_Z"].astype(int)
-    info = {
-        "path": str(path),
-        "sha256": dataset_sha256(path) if compute_hash else "",
-        "dataset_checksum": attrs.get(S.ATTR_CHECKSUM, ""),
-        "recipe_toml": attrs.get(S.ATTR_RECIPE, ""),
-        "recipe_sha256": attrs.get(S.ATTR_RECIPE_SHA256, ""),
-        "recipe_name": attrs.get(S.ATTR_RECIPE_NAME, ""),
-        "model": model,
-        "fs_hz": float(fs),
-        "channel": chs[0] if len(chs) == 1 else chs,
-        "channel_units": units[0] if len(chs) == 1 else units,
-        "window_length_s": length / fs,
-        "window_overlap": 1.0 - hop / length,
-        "bearing": bearing,
-        "pinion_teeth": teeth,
-        "sensor_model": attrs.get(S.ATTR_SENSOR, "{}"),
-        "snr_db_added": [None if s is None else float(s) for s in snrs],
-        "noise_reference": noise_reference,
-    }
-    return WindowSet(table, meta, info)
+    return windows, rows
 
 
 def target_values(meta, target):

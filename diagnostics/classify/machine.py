@@ -72,46 +72,18 @@ def machine_windows(dataset_path, sensor_path, *, bearing, machine_name, backgro
         Refuse records beyond the fingerprint threshold (``False``: the distance is reported with a warning;
         :mod:`.domain` says why that is the default).
     """
-    from racewave.diagnostics.io import schema as S
-    from racewave.diagnostics.io.dataset import open_dataset
-
     path = Path(dataset_path)
     ratios = [float(r) for r in ratios_db]
     if not ratios or not all(-40.0 <= r <= 40.0 for r in ratios):
         raise InputError(f"ratios_db must be values in [-40, 40] dB, got {ratios_db!r}")
-    with open_dataset(path) as ds:
-        if not ds.complete:
-            raise InputError(f"{path} is not complete (interrupted generation); finish it with --resume")
-        cond = ds.conditions
-        if force_channel not in ds.channels:
-            raise InputError(f"{path} has no channel {force_channel!r}; it has {ds.channels}")
-        ok = cond.index[cond["status"] == S.STATUS_OK].to_numpy()
-        if ok.size == 0:
-            raise InputError(f"{path} has no ok runs to learn from")
-        fs = float(ds.fs_hz)
-        sig = ds.signals(ok, [force_channel])[:, 0, :]
+    cond, ok, fs, sig = _read_forces(path, force_channel)
     n_win = int(round(window_s * fs))
     lead = int(round(lead_s * fs))
     if sig.shape[1] < lead + windows_per_run * n_win:
         raise InputError(f"runs of {sig.shape[1] / fs:g} s are too short for {windows_per_run} windows of "
                          f"{window_s:g} s after a {lead_s:g} s lead-in")
     rng = np.random.default_rng(np.random.SeedSequence(int(seed)))
-    if background is not None:
-        bg, bg_fs = np.asarray(background[0], dtype=float), float(background[1])
-        if abs(bg_fs - fs) > 1e-6 * fs:
-            raise InputError(f"the healthy record is sampled at {bg_fs:g} Hz, the simulations at {fs:g} Hz")
-        if bg.size < n_win:
-            raise InputError(f"the healthy record ({bg.size / fs:g} s) is shorter than one window ({window_s:g} s)")
-        bg = bg - bg.mean()
-
-        def draw():
-            s = int(rng.integers(0, bg.size - n_win + 1))
-            return bg[s:s + n_win]
-        bg_rms = float(bg.std())
-    else:
-        def draw():
-            return sensor_path.noise(n_win, fs, rng)
-        bg_rms = float(np.mean([draw().std() for _ in range(4)]))
+    bg, draw, bg_rms = _background(background, sensor_path, n_win, fs, window_s, rng)
     resp = sensor_path.apply(sig - sig.mean(axis=1, keepdims=True), fs, axis=-1)[:, lead:lead + windows_per_run * n_win]
     labels = cond.loc[ok, "label"].astype(str).to_numpy()
     rms = resp.std(axis=1)
@@ -133,19 +105,7 @@ def machine_windows(dataset_path, sensor_path, *, bearing, machine_name, backgro
     meta["is_multiple_of_Z"] = meta["is_multiple_of_Z"].fillna(0).astype(int)
     X = np.stack(windows)
     table = window_table(X, fs, meta["shaft_hz"].to_numpy(float))
-    edges = third_octave_edges(fs)
-    fp = {}
-    if not fingerprint:
-        pass
-    elif background is not None:
-        reference = spectral_shape_db(bg, fs, edges)
-    else:
-        reference = spectral_shape_db(sensor_path.noise(max(8 * n_win, int(4 * fs)), fs, rng), fs, edges)
-    if fingerprint:
-        dists = [fingerprint_distance_db(spectral_shape_db(w, fs, edges), reference) for w in X]
-        fp = {"edges_hz": [float(e) for e in edges], "shape_db": [float(v) for v in reference],
-              "threshold_db": float(np.max(dists)), "training_median_db": float(np.median(dists)),
-              "refuse": bool(refuse_on_fingerprint)}
+    fp = _fingerprint(X, fs, bg, sensor_path, n_win, rng, refuse=refuse_on_fingerprint) if fingerprint else {}
     machine = {
         "name": str(machine_name), "fs_hz": fs, "route": "hybrid" if background is not None else "pure",
         "sensor_path": sensor_path.to_dict(), "ratios_db": ratios, "fingerprint": fp,
@@ -156,3 +116,59 @@ def machine_windows(dataset_path, sensor_path, *, bearing, machine_name, backgro
             "pinion_teeth": None, "sensor_model": "{}", "snr_db_added": ratios, "noise_reference": "background",
             "machine": machine}
     return WindowSet(table, meta, info)
+
+
+def _read_forces(path, force_channel):
+    """``(conditions, ok runs, fs [Hz], force [N] of the ok runs (run, sample))`` of a complete dataset."""
+    from racewave.diagnostics.io import schema as S
+    from racewave.diagnostics.io.dataset import open_dataset
+
+    with open_dataset(path) as ds:
+        if not ds.complete:
+            raise InputError(f"{path} is not complete (interrupted generation); finish it with --resume")
+        cond = ds.conditions
+        if force_channel not in ds.channels:
+            raise InputError(f"{path} has no channel {force_channel!r}; it has {ds.channels}")
+        ok = cond.index[cond["status"] == S.STATUS_OK].to_numpy()
+        if ok.size == 0:
+            raise InputError(f"{path} has no ok runs to learn from")
+        fs = float(ds.fs_hz)
+        sig = ds.signals(ok, [force_channel])[:, 0, :]
+    return cond, ok, fs, sig
+
+
+def _background(background, sensor_path, n_win, fs, window_s, rng):
+    """``(healthy record or None, draw, background RMS [m/s²])``: ``draw()`` gives one window of background,
+    a random crop of the healthy record (hybrid route) or the sensor path's shaped noise (pure route)."""
+    bg = None
+    if background is not None:
+        bg, bg_fs = np.asarray(background[0], dtype=float), float(background[1])
+        if abs(bg_fs - fs) > 1e-6 * fs:
+            raise InputError(f"the healthy record is sampled at {bg_fs:g} Hz, the simulations at {fs:g} Hz")
+        if bg.size < n_win:
+            raise InputError(f"the healthy record ({bg.size / fs:g} s) is shorter than one window ({window_s:g} s)")
+        bg = bg - bg.mean()
+
+        def draw():
+            s = int(rng.integers(0, bg.size - n_win + 1))
+            return bg[s:s + n_win]
+        bg_rms = float(bg.std())
+    else:
+        def draw():
+            return sensor_path.noise(n_win, fs, rng)
+        bg_rms = float(np.mean([draw().std() for _ in range(4)]))
+    return bg, draw, bg_rms
+
+
+def _fingerprint(X, fs, bg, sensor_path, n_win, rng, *, refuse):
+    """The machine's spectral fingerprint (third-octave shape [dB] of its healthy record, or of the sensor
+    path's noise without one) with its threshold: the largest distance [dB] of a training window."""
+    edges = third_octave_edges(fs)
+    if bg is not None:
+        reference = spectral_shape_db(bg, fs, edges)
+    else:
+        reference = spectral_shape_db(sensor_path.noise(max(8 * n_win, int(4 * fs)), fs, rng), fs, edges)
+    dists = [fingerprint_distance_db(spectral_shape_db(w, fs, edges), reference) for w in X]
+    return {"edges_hz": [float(e) for e in edges], "shape_db": [float(v) for v in reference],
+            "threshold_db": float(np.max(dists)), "training_median_db": float(np.median(dists)),
+            "refuse": bool(refuse)}

@@ -124,14 +124,47 @@ def _fault_page(row, target, back_href):
 
 
 def run(args):
-    import tempfile
-
-    from racewave.diagnostics.cli.common import check_output_file, print_json
-    from racewave.diagnostics.errors import InputError
     from racewave.diagnostics.report.fleet import (asset_page_names, build_asset_view, build_fleet_view,
                                                    write_asset_report, write_fleet_report)
+
+    out, levels, factors, n_reports = _checked_options(args)
+    rows, summary = _report_rows(args)
+    by_asset = {}
+    for r in rows:
+        by_asset.setdefault(r["asset"], []).append(r)
+    one = len(by_asset) == 1
+    page_of = {next(iter(by_asset)): out.name} if one else asset_page_names(out, sorted(by_asset))
+    fleet_href = None if one else out.name
+    plan, links = _plan_record_reports(by_asset, out, page_of, n_reports)
+    targets = [out.parent / n for n in page_of.values()] + [t for _, t, _ in plan]
+    if not args.overwrite:
+        from racewave.diagnostics.errors import InputError
+
+        clash = [str(t) for t in targets if t.exists() and t != out]
+        if clash:
+            raise InputError(f"{clash[0]} exists" + (f" (and {len(clash) - 1} more pages)" if len(clash) > 1 else "")
+                             + "; pass --overwrite to replace the report pages")
+    written, page_failures = _write_record_reports(plan, links)
+    views = []
+    for asset in sorted(by_asset):
+        view = build_asset_view(by_asset[asset], asset=asset, units=args.units, factors=factors, levels=levels,
+                                baseline_count=args.baseline_records, fault_links=links, fleet_href=fleet_href)
+        write_asset_report(view, out.parent / page_of[asset], json_twin=args.json_twin)
+        views.append(view)
+    if not one:
+        fleet = build_fleet_view(views, page_of)
+        write_fleet_report(fleet, out, store_text=str(args.store or ""), json_twin=args.json_twin)
+    n_failed = sum(v["n_failed"] for v in views)
+    _print_outcome(args, out, by_asset, page_of, views, written, page_failures, summary)
+    return 1 if n_failed else 0
+
+
+def _checked_options(args):
+    """The report path (its folder made if new) and the checked alert options: ``(out, levels, factors,
+    n_reports)``; one :class:`InputError` for the first bad option."""
+    from racewave.diagnostics.cli.common import check_output_file
+    from racewave.diagnostics.errors import InputError
     from racewave.diagnostics.report.trend import _check_factors, parse_levels
-    from racewave.diagnostics.store import open_store
 
     out = Path(args.output)
     if out.suffix.lower() not in (".html", ".htm"):
@@ -155,7 +188,18 @@ def run(args):
         normalize_unit(args.units)
     if not args.records and not args.store:
         raise InputError("give records to score, or --store to report what a results store holds")
-    summary, tmp = None, None
+    return out, levels, factors, n_reports
+
+
+def _report_rows(args):
+    """The store rows to report, after scoring the records given (into ``--store`` or a temporary store):
+    ``(rows, batch summary or None)``."""
+    import tempfile
+
+    from racewave.diagnostics.errors import InputError
+    from racewave.diagnostics.store import open_store
+
+    summary = None
     with tempfile.TemporaryDirectory(prefix="racewave-report-") as tmp:
         location = args.store or str(Path(tmp) / "results.sqlite")
         with open_store(location) as store:
@@ -184,8 +228,6 @@ def run(args):
             rows = store.rows()
             if args.records:  # the trend of the records given (the store may hold others)
                 rows = [r for r in rows if r["source"] in wanted_sources or r["asset"] in wanted_assets]
-                if summary is not None:  # a record skipped as already stored is there under its key
-                    pass
             if wanted_assets is not None:
                 rows = [r for r in rows if r["asset"] in wanted_assets]
             if not rows:
@@ -193,14 +235,13 @@ def run(args):
                                                                               else ""))
             if args.point:
                 rows = [r for r in rows if r["point"] == args.point] or rows
-    by_asset = {}
-    for r in rows:
-        by_asset.setdefault(r["asset"], []).append(r)
-    one = len(by_asset) == 1
-    page_of = {next(iter(by_asset)): out.name} if one else asset_page_names(out, sorted(by_asset))
-    fleet_href = None if one else out.name
-    # fault pages: the newest N ok records of each point whose file is still there
-    written, links, plan = [], {}, []
+    return rows, summary
+
+
+def _plan_record_reports(by_asset, out, page_of, n_reports):
+    """The fault pages to write: the newest ``n_reports`` ok records of each point (all for None) whose file
+    is still there, as ``[(row, target path, back link)]``, and ``{source: page name}`` for the links."""
+    links, plan = {}, []
     for asset, arows in by_asset.items():
         page = out.parent / page_of[asset]
         per_point = {}
@@ -215,13 +256,15 @@ def run(args):
         for r, name in zip(chosen, names):
             plan.append((r, out.parent / name, page.name))
             links[r["source"]] = name
-    targets = [out.parent / n for n in page_of.values()] + [t for _, t, _ in plan]
-    if not args.overwrite:
-        clash = [str(t) for t in targets if t.exists() and t != out]
-        if clash:
-            raise InputError(f"{clash[0]} exists" + (f" (and {len(clash) - 1} more pages)" if len(clash) > 1 else "")
-                             + "; pass --overwrite to replace the report pages")
-    page_failures = []
+    return plan, links
+
+
+def _write_record_reports(plan, links):
+    """Write the planned fault pages; a page that fails is left out (its link dropped from ``links``) with its
+    reason. Returns ``(written paths, [(source, reason)])``."""
+    from racewave.diagnostics.errors import InputError
+
+    written, page_failures = [], []
     for r, target, back in plan:
         try:
             _fault_page(r, target, back)
@@ -229,33 +272,31 @@ def run(args):
         except (InputError, ValueError, OSError) as exc:
             links.pop(r["source"], None)
             page_failures.append((r["source"], " ".join(str(exc).split())))
-    views = []
-    for asset in sorted(by_asset):
-        view = build_asset_view(by_asset[asset], asset=asset, units=args.units, factors=factors, levels=levels,
-                                baseline_count=args.baseline_records, fault_links=links, fleet_href=fleet_href)
-        write_asset_report(view, out.parent / page_of[asset], json_twin=args.json_twin)
-        views.append(view)
-    if not one:
-        fleet = build_fleet_view(views, page_of)
-        write_fleet_report(fleet, out, store_text=str(args.store or ""), json_twin=args.json_twin)
-    n_failed = sum(v["n_failed"] for v in views)
+    return written, page_failures
+
+
+def _print_outcome(args, out, by_asset, page_of, views, written, page_failures, summary):
+    """What was written, as JSON (``--json``) or as lines."""
+    from racewave.diagnostics.cli.common import print_json
+
+    one = len(by_asset) == 1
     if args.json:
         print_json({"report": str(out), "kind": "asset" if one else "fleet",
                     "asset_pages": [str(out.parent / page_of[a]) for a in sorted(by_asset)],
-                    "record_reports": written, "n_records": sum(v["n_records"] for v in views), "n_failed": n_failed,
+                    "record_reports": written, "n_records": sum(v["n_records"] for v in views),
+                    "n_failed": sum(v["n_failed"] for v in views),
                     "assets": [{"asset": v["asset"], "severity": v["severity"], "direction": v["direction"]}
                                for v in views],
                     "batch": summary.to_dict() if summary is not None else None,
                     "record_report_failures": [{"record": s, "reason": m} for s, m in page_failures]})
-    else:
-        if summary is not None:
-            from racewave.diagnostics.cli.score import print_batch_summary
+        return
+    if summary is not None:
+        from racewave.diagnostics.cli.score import print_batch_summary
 
-            print_batch_summary(summary, args.store or "(temporary)")
-        kind = "trend report" if one else f"fleet report ({len(by_asset)} assets, pages beside it)"
-        print(f"{kind}: {out}")
-        if written:
-            print(f"record reports: {len(written)} beside it")
-        for s, m in page_failures:
-            print(f"  no record report for {s}: {m}")
-    return 1 if n_failed else 0
+        print_batch_summary(summary, args.store or "(temporary)")
+    kind = "trend report" if one else f"fleet report ({len(by_asset)} assets, pages beside it)"
+    print(f"{kind}: {out}")
+    if written:
+        print(f"record reports: {len(written)} beside it")
+    for s, m in page_failures:
+        print(f"  no record report for {s}: {m}")

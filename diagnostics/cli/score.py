@@ -311,6 +311,14 @@ def run_single(args, settings) -> int:
     if args.json:
         print_json(result.to_dict())
         return 0
+    _print_result(result)
+    if args.report is not None:
+        print(f"  report: {args.report}")
+    return 0
+
+
+def _print_result(result):
+    """The verdict, indicators, severity, ladders, strongest evidence, classifier and warnings of one record."""
     d = result.diagnosis
     sev = result.severity
     ind = result.indicators
@@ -336,9 +344,17 @@ def run_single(args, settings) -> int:
         print("  channels: " + ", ".join(f"{c.channel} {c.diagnosis.location}" for c in result.channels))
     if not sev.iso_applicable:
         print(f"  {sev.iso_note}")
+    _print_evidence(d, several=len(result.channels) > 1)
+    if result.classifier is not None:
+        _print_classifier(result.classifier)
+    for w in result.warnings:
+        print(f"  warning: {w}")
+
+
+def _print_evidence(d, *, several):
+    """The detected envelope ladders and the ten strongest lines of a diagnosis."""
     detected = [lad for lad in d.ladders if lad.detected and lad.route != "raw"]
     if detected:
-        several = len(result.channels) > 1
         print("  envelope ladders [score 0-1]: " + ", ".join(
             (f"{lad.channel}: " if several else "") +
             f"{lad.location} {lad.route} {lad.score:.2f} ({lad.n_significant}/{lad.n_searched})" for lad in detected))
@@ -349,20 +365,17 @@ def run_single(args, settings) -> int:
         for e in ev:
             print(f"  {e.line:<7s}{e.spectrum:<18s}{e.harmonic:>3d}{e.sideband:>+4d}{e.expected_hz:>13.2f}"
                   f"{e.frequency_hz:>11.2f}{e.prominence_db:>15.1f}")
-    clf = result.classifier
-    if clf is not None:
-        if clf["status"] == "ok" and "probabilities" in clf:
-            probs = ", ".join(f"{k} {v:.2f}" for k, v in sorted(clf["probabilities"].items(), key=lambda kv: -kv[1]))
-            print(f"  classifier ({clf['target']}): {clf['predicted']} - {probs} over {clf['n_windows']} windows")
-        elif clf["status"] == "ok":
-            print(f"  classifier (amplitude): {clf['amplitude_um']:.2f} um over {clf['n_windows']} windows")
-        else:
-            print(f"  classifier: outside the model's domain ({'; '.join(clf['reasons'])}); "
-                  "the verdict above is the rule-based diagnosis")
-        if clf.get("measured_accuracy"):
-            print(f"  model: {clf['measured_accuracy']}; trained on {clf.get('training_domain', '?')}")
-    for w in result.warnings:
-        print(f"  warning: {w}")
-    if args.report is not None:
-        print(f"  report: {args.report}")
-    return 0
+
+
+def _print_classifier(clf):
+    """What a trained classifier (``--model``) said, or why it did not apply."""
+    if clf["status"] == "ok" and "probabilities" in clf:
+        probs = ", ".join(f"{k} {v:.2f}" for k, v in sorted(clf["probabilities"].items(), key=lambda kv: -kv[1]))
+        print(f"  classifier ({clf['target']}): {clf['predicted']} - {probs} over {clf['n_windows']} windows")
+    elif clf["status"] == "ok":
+        print(f"  classifier (amplitude): {clf['amplitude_um']:.2f} um over {clf['n_windows']} windows")
+    else:
+        print(f"  classifier: outside the model's domain ({'; '.join(clf['reasons'])}); "
+              "the verdict above is the rule-based diagnosis")
+    if clf.get("measured_accuracy"):
+        print(f"  model: {clf['measured_accuracy']}; trained on {clf.get('training_domain', '?')}")

@@ -213,7 +213,7 @@ def test_several_channels_are_combined_and_channel_forces_one():
 
 
 def test_a_sharp_shaft_line_shows_a_steady_speed_and_a_drifting_one_does_not():
-    from racewave.diagnostics.scoring import _steady_shaft_line
+    from racewave.diagnostics.order_domain import _steady_shaft_line
     from racewave.diagnostics.spectra import amplitude_spectrum
 
     fs, shaft = 12_000.0, 29.95

@@ -12,21 +12,17 @@ how many get a wrong location or a false alarm, and how many keep the unperturbe
 perturbations drop the stored speed and give the perturbed value as the only nominal one (the
 refinement must find the shaft), and also give it *beside* the stored one (the stored one must win).
 Data: CWRU Bearing Data Center, MFPT Society bearing data (cite them). No rule reads the labels; the
-perturbations are the same for every record. ``tests/validation/test_robustness.py`` asserts the properties on
-the fixtures (not these figures).
+perturbations are the same for every record (:mod:`racewave.diagnostics.perturb`, shared with
+``tests/validation/test_robustness.py``, which asserts the properties on the fixtures, not these figures).
 """
 from __future__ import annotations
 
 import argparse
 import sys
 import time
-from dataclasses import replace
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
-import scipy.signal as ss
-from scipy.interpolate import CubicSpline
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -34,76 +30,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from real_data import EXPECTED, _default_folder, load_records  # noqa: E402
 
-from racewave.diagnostics.record import Record  # noqa: E402
+from racewave.diagnostics.perturb import (band_limited, clipped, drifting, resampled, spliced,  # noqa: E402
+                                          with_lines, with_offset, without_speed)
 from racewave.diagnostics.scoring import score_record, speed_from_metadata  # noqa: E402
-
-_SPEED_KEYS = ("rpm", "shaft_rpm", "speed_rpm", "shaft_hz", "speed_hz", "rate")
-
-
-def without_speed(rec: Record) -> Record:
-    """The record with its stored speed removed from the metadata."""
-    return replace(rec, metadata={k: v for k, v in rec.metadata.items() if k not in _SPEED_KEYS})
-
-
-def drifting(rec: Record, depth=0.10, cycles=None) -> Record:
-    """Time-warped so the speed drifts linearly from ``1 - depth`` to ``1 + depth`` of the original over
-    the record (or follows ``1 + depth·sin(2π·cycles·t/T)``), by cubic interpolation: the shaft, fault
-    lines and resonances all move with it, as a resampled record does."""
-    x = np.asarray(rec.data, float)
-    fs, n = rec.fs_hz, x.shape[-1]
-    t = np.arange(n) / fs
-    r = 1.0 + (depth * (2 * t / t[-1] - 1) if cycles is None else depth * np.sin(2 * np.pi * cycles * t / t[-1]))
-    tau = np.concatenate([[0.0], np.cumsum(0.5 * (r[1:] + r[:-1])) / fs])
-    tau = tau[tau <= t[-1]]
-    y = CubicSpline(t, x, axis=-1)(tau)
-    return replace(rec, data=y)
-
-
-def resampled(rec: Record, fs_new) -> Record:
-    """Resampled to ``fs_new`` [Hz] (polyphase, Kaiser window)."""
-    from fractions import Fraction
-
-    q = Fraction(fs_new / rec.fs_hz).limit_denominator(1000)
-    y = ss.resample_poly(np.asarray(rec.data, float), q.numerator, q.denominator, axis=-1)
-    return replace(rec, data=y, fs_hz=float(rec.fs_hz * q.numerator / q.denominator))
-
-
-def with_offset(rec: Record, sigmas=3.0) -> Record:
-    x = np.asarray(rec.data, float)
-    return replace(rec, data=x + sigmas * x.std(axis=-1, keepdims=True))
-
-
-def with_lines(rec: Record, bearing, shaft_hz, families=("bpfo_hz", "bpfi_hz"), factor=3.0) -> Record:
-    """Strong discrete lines (``factor`` × the r.m.s. each) exactly at the given defect frequencies."""
-    from racewave.diagnostics.kinematics import get_bearing
-
-    fr = get_bearing(bearing).frequencies(shaft_hz)
-    x = np.asarray(rec.data, float)
-    t = np.arange(x.shape[-1]) / rec.fs_hz
-    add = sum(np.sin(2 * np.pi * getattr(fr, fam) * t + i) for i, fam in enumerate(families))
-    return replace(rec, data=x + factor * x.std(axis=-1, keepdims=True) * add)
-
-
-def band_limited(rec: Record, cutoff_hz=5000.0, fs_new=25_600.0) -> Record:
-    """A sensor with a 4-pole low-pass at ``cutoff_hz`` [Hz], sampled at ``fs_new``."""
-    r = resampled(rec, fs_new) if rec.fs_hz < fs_new else rec
-    sos = ss.butter(4, cutoff_hz, fs=r.fs_hz, output="sos")
-    return replace(r, data=ss.sosfilt(sos, np.asarray(r.data, float), axis=-1))
-
-
-def clipped(rec: Record, fraction=0.5) -> Record:
-    """Clipped at ``fraction`` of the largest absolute sample."""
-    x = np.asarray(rec.data, float)
-    lim = fraction * np.abs(x).max(axis=-1, keepdims=True)
-    return replace(rec, data=np.clip(x, -lim, lim))
-
-
-def spliced(rec: Record, n_buffers=5) -> Record:
-    """Buffers of the record put back in a shuffled order (concatenation steps between them)."""
-    x = np.asarray(rec.data, float)
-    parts = np.array_split(np.arange(x.shape[-1]), n_buffers)
-    order = [parts[i] for i in (np.arange(n_buffers)[::-1])]
-    return replace(rec, data=x[..., np.concatenate(order)])
 
 
 def perturbations(source_bearing, shaft_hz):

@@ -1,6 +1,5 @@
 """read_record on WAV, MAT v7.3, generic HDF5, racewave HDF5, TDMS and UFF 58 files written here with each
 format's own writer, plus format detection and truncated/corrupt files."""
-import datetime
 import struct
 
 import h5py
@@ -9,6 +8,7 @@ import pytest
 
 from racewave.diagnostics.errors import InputError, SchemaError
 from racewave.diagnostics.io import detect_format, read_record
+from _formats import write_mat73, write_tdms, write_uff
 from _results import run_result as _run_result
 
 FS = 12000.0
@@ -165,41 +165,6 @@ def test_cwru_file_holding_two_records(tmp_path):
 
 
 # ------------------------------------------------------------------------------------------ MAT v7.3
-
-def _matlab_header() -> bytes:
-    text = (f"MATLAB 7.3 MAT-file, Platform: GLNXA64, Created on: "
-            f"{datetime.datetime(2024, 5, 1, 12, 30):%a %b %d %H:%M:%S %Y} HDF5 schema 1.00 .").encode()
-    head = text.ljust(116, b" ") + b"\x00" * 8 + struct.pack("<H", 0x0200) + b"IM"
-    return head.ljust(512, b"\x00")
-
-
-def write_mat73(path, variables: dict):
-    """A file laid out as MATLAB's save -v7.3 does: 512-byte user block with the text header, every
-    array stored column-major (the HDF5 shape is the MATLAB size reversed) with a MATLAB_class
-    attribute; structs are groups; char arrays are uint16 codes."""
-    def put(group, name, value):
-        if isinstance(value, dict):
-            g = group.create_group(name)
-            g.attrs["MATLAB_class"] = np.bytes_("struct")
-            for k, v in value.items():
-                put(g, k, v)
-        elif isinstance(value, str):
-            codes = np.array([[ord(c) for c in value]], dtype=np.uint16)  # MATLAB 1 x n
-            ds = group.create_dataset(name, data=codes.T)
-            ds.attrs["MATLAB_class"] = np.bytes_("char")
-            ds.attrs["MATLAB_int_decode"] = np.int32(2)
-        else:
-            a = np.asarray(value, dtype=np.float64)
-            a = a.reshape(1, 1) if a.ndim == 0 else (a[:, None] if a.ndim == 1 else a)  # MATLAB size
-            ds = group.create_dataset(name, data=a.T)  # column-major storage
-            ds.attrs["MATLAB_class"] = np.bytes_("double")
-
-    with h5py.File(path, "w", userblock_size=512) as f:
-        for k, v in variables.items():
-            put(f, k, v)
-    with open(path, "r+b") as fh:
-        fh.write(_matlab_header())
-
 
 def test_mat73_cwru_layout(tmp_path):
     de, fe = tone(), tone(seed=5, f=90.0)
@@ -374,21 +339,6 @@ def test_racewave_dataset_of_several_runs(tmp_path):
 
 # ------------------------------------------------------------------------------------------ TDMS
 
-def write_tdms(path, x, y, fs=FS):
-    from nptdms import ChannelObject, GroupObject, RootObject, TdmsWriter
-
-    with TdmsWriter(str(path)) as w:
-        w.write_segment([
-            RootObject(properties={"rpm": 1797.0, "label": "outer_race"}),
-            GroupObject("Vibration", properties={"load": 1.0}),
-            ChannelObject("Vibration", "DE", x, properties={
-                "wf_increment": 1 / fs, "unit_string": "g",
-                "wf_start_time": np.datetime64("2024-05-01T12:30:00")}),
-            ChannelObject("Vibration", "FE", y, properties={"wf_increment": 1 / fs, "unit_string": "m/s^2"}),
-            ChannelObject("Slow", "temperature", np.linspace(20, 30, 50), properties={"wf_increment": 1.0}),
-        ])
-
-
 def test_tdms(tmp_path):
     x, y = tone(), tone(seed=4, f=61.0)
     write_tdms(tmp_path / "r.tdms", x, y)
@@ -415,21 +365,6 @@ def test_tdms_truncated(tmp_path):
 
 
 # ------------------------------------------------------------------------------------------ UFF 58
-
-def write_uff(path, signals: dict, fs, func_type=1):
-    import pyuff
-
-    sets = []
-    for i, (name, x) in enumerate(signals.items()):
-        sets.append(pyuff.prepare_58(
-            binary=0, id1=name, id4="2024-05-01 12:30:00", func_type=func_type, rsp_node=i + 1, rsp_dir=3,
-            ref_node=0, ref_dir=0, ord_data_type=4, num_pts=x.size, abscissa_spacing=1, abscissa_min=0.0,
-            abscissa_inc=1.0 / fs, abscissa_spec_data_type=17, abscissa_axis_units_lab="s",
-            ordinate_spec_data_type=12, ordinate_axis_units_lab="m/s^2", orddenom_spec_data_type=0,
-            orddenom_axis_units_lab="", z_axis_spec_data_type=0, z_axis_axis_units_lab="", data=x,
-            x=np.arange(x.size) / fs))
-    pyuff.UFF(str(path)).write_sets(sets, mode="overwrite")
-
 
 def test_uff58(tmp_path):
     # ASCII only: pyuff 2.5's binary (58b) writer produces a file of the delimiter line alone

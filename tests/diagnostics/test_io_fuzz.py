@@ -16,7 +16,7 @@ import pytest
 
 from racewave.cli import main
 
-from test_io_corrupt import EXT, FORMATS, make
+from _formats import EXT, FORMATS, make
 
 MUTATIONS = ("truncate", "flip", "zero_block", "junk_tail", "junk_insert", "exponent", "many_flips")
 

@@ -384,11 +384,7 @@ def test_initial_state_is_pure_rolling_with_housing_pitch_rate():
 
 def test_stiffness_excitation_is_a_minor_refinement():
     """docs/model.md §3.5: the stiffness excitation changes the waviness force line by well under 1 %."""
-    import sys
-    from pathlib import Path
-
-    sys.path.insert(0, str(Path(__file__).resolve().parent))
-    from test_bearing_physics import bench, line_amplitude
+    from _bearing_bench import bench, line_amplitude
 
     wpf = 288.79626984126986
     amps = {}

@@ -109,15 +109,15 @@ def test_emulation_reproduces_the_high_band_claim(race, n):
     against 0.02–0.14 (default: 0.002–0.15 against 0.19–0.83)."""
     from racewave.simulator.models import locomotive as L
 
-    import test_paper_trends as T
+    from _paper import RUN, band_power, freqs
 
-    r = L.simulate_locomotive(L.get_preset("hx-paper-emulation"), race=race, wavenumber=n, amplitude_um=4.0, **T.RUN)
-    _fs, _fc, wpf, rpfo, gmf = T.freqs(r)
+    r = L.simulate_locomotive(L.get_preset("hx-paper-emulation"), race=race, wavenumber=n, amplitude_um=4.0, **RUN)
+    _fs, _fc, wpf, rpfo, gmf = freqs(r)
     base = wpf if race == "inner" else rpfo
     ks = [k for k in range(1, 20) if 2000 < k * base < 3600 and (n == 17 or k % 2 == 0)]
     for ch in ("de_housing_acc_z", "de_housing_acc_x"):
         x = r.signals[ch]
-        wav = T._band_power(x, r.fs_hz, [k * base for k in ks])
-        mesh = T._band_power(x, r.fs_hz, [k * gmf for k in (3, 4, 5)])
+        wav = band_power(x, r.fs_hz, [k * base for k in ks])
+        mesh = band_power(x, r.fs_hz, [k * gmf for k in (3, 4, 5)])
         print(f"\nemulation {race} {n} {ch}: 2-3.6 kHz power share waviness {wav:.3f}, GMF {mesh:.3f}")
         assert wav > 2 * mesh, (ch, wav, mesh)

@@ -18,14 +18,13 @@ import pytest
 from scipy.signal import welch
 
 from racewave.simulator.models import locomotive as L
+from _paper import RUN, band_power, freqs
 
 pytestmark = pytest.mark.slow
 
-RUN = dict(duration_s=1.0, transient_s=0.25, seed=0, track_class="fra-5", torque=5000.0, speed_kmh=80.0)
 SWEEP = (0, 7, 12, 17, 22, 29, 34, 39)
 AMPS = (0.0, 4.0, 8.0, 12.0, 16.0)
 CHANNELS = ("de_housing_acc_x", "de_housing_acc_z")
-Z = 17
 
 
 @functools.lru_cache(maxsize=None)
@@ -42,12 +41,6 @@ def rms(x):
 
 def ppv(x):
     return float(np.max(x) - np.min(x))
-
-
-def freqs(r):
-    fs_ = r.conditions["shaft_hz"]
-    fc = fs_ * 53.5e-3 / (53.5e-3 + 72.5e-3)
-    return fs_, fc, Z * (fs_ - fc), Z * fc, 23 * fs_  # shaft, cage, WPF, RPFO, GMF
 
 
 def line_amplitude(x, fs, f0, tol=2.5):
@@ -166,13 +159,6 @@ def test_order_34_gives_even_harmonics(race):
         assert max(odd) < 0.05 * even[0]
 
 
-def _band_power(x, fs, lines, lo=2000.0, hi=3600.0, tol=3.0):
-    f, p = welch(x - np.mean(x), fs=fs, nperseg=x.size, window="hann")
-    band = (f > lo) & (f < hi)
-    tot = p[band].sum()
-    return sum(p[band & (np.abs(f - l) < tol)].sum() for l in lines) / tot
-
-
 @pytest.mark.xfail(strict=True, reason=(
     "Not reproduced by racewave's physics (docs/locomotive.md, 'Paper trends'): the signed-curvature stiffness "
     "excitation is a smooth 0.2 % modulation and the 10/9 contact law nearly linear at 4 um against ~20 um roller "
@@ -187,8 +173,8 @@ def test_waviness_harmonics_dominate_high_band(race, n):
     base = wpf if race == "inner" else rpfo
     ks = [k for k in range(1, 20) if 2000 < k * base < 3600 and (n == 17 or k % 2 == 0)]
     x = r.signals["de_housing_acc_z"]
-    wav = _band_power(x, r.fs_hz, [k * base for k in ks])
-    mesh = _band_power(x, r.fs_hz, [k * gmf for k in (3, 4, 5)])
+    wav = band_power(x, r.fs_hz, [k * base for k in ks])
+    mesh = band_power(x, r.fs_hz, [k * gmf for k in (3, 4, 5)])
     print(f"\n{race} {n}: 2-3.6 kHz power share waviness harmonics {wav:.3f}, GMF harmonics {mesh:.3f}")
     assert wav > mesh
 

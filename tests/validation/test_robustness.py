@@ -1,38 +1,25 @@
 """Robustness properties of the rule-based diagnosis (not figures: benchmarks/robustness.py prints those).
 
 Records: 2 s crops of CWRU drive-end recordings (tests/data; CWRU Bearing Data Center) and synthetic
-signals. The perturbations are those of ``benchmarks/robustness.py``: a wrong nominal speed, a drifting
-speed, other sampling rates, a DC offset, strong lines at the defect frequencies of a healthy record,
-a mildly impulsive healthy machine, a band-limited sensor, clipping, spliced buffers.
+signals. The perturbations are those of :mod:`racewave.diagnostics.perturb` (benchmarks/robustness.py uses
+them too): a wrong nominal speed, a drifting speed, other sampling rates, a DC offset, strong lines at the
+defect frequencies of a healthy record, a mildly impulsive healthy machine, a band-limited sensor, clipping,
+spliced buffers.
 """
-import importlib.util
-
 import numpy as np
 import pytest
 
+from racewave.diagnostics import perturb
 from racewave.diagnostics.io import read_record
 from racewave.diagnostics.kinematics import get_bearing
 from racewave.diagnostics.record import Record
 from racewave.diagnostics.scoring import score_record
-from _paths import DATA, ROOT
+from _paths import DATA
 
 BEARING = "skf-6205"
 RACES = {"cwru_105_inner_007.npz": "inner_race", "cwru_130_outer_007.npz": "outer_race",
          "cwru_209_inner_021.npz": "inner_race", "cwru_234_outer_021.npz": "outer_race"}
 HEALTHY = "cwru_97_normal.npz"
-
-
-def _bench():
-    spec = importlib.util.spec_from_file_location("robustness", ROOT / "benchmarks" / "robustness.py")
-    mod = importlib.util.module_from_spec(spec)
-    import sys
-
-    sys.path.insert(0, str(ROOT / "benchmarks"))
-    spec.loader.exec_module(mod)
-    return mod
-
-
-B = _bench()
 
 
 def _rec(name):
@@ -46,7 +33,7 @@ def _loc(rec, **kw):
 @pytest.mark.parametrize("name", sorted(RACES))
 @pytest.mark.parametrize("error", [-0.05, -0.03, -0.01, 0.01, 0.03, 0.05])
 def test_wrong_nominal_speed_alone_is_refined(name, error):
-    rec = B.without_speed(_rec(name))
+    rec = perturb.without_speed(_rec(name))
     true_hz = _rec(name).metadata["rpm"] / 60.0
     res = score_record(rec, BEARING, true_hz * (1 + error))
     assert res.diagnosis.location == RACES[name]
@@ -67,7 +54,7 @@ def test_given_speed_never_silently_overrides_a_supported_stored_one(rpm, name):
 
 @pytest.mark.parametrize("name", sorted(RACES))
 def test_speed_drifting_10_percent_is_order_tracked(name):
-    res = score_record(B.drifting(_rec(name)), BEARING)
+    res = score_record(perturb.drifting(_rec(name)), BEARING)
     assert res.diagnosis.location == RACES[name]
     assert res.speed.varying and res.envelope.order_domain and "order domain" in res.diagnosis.reason
     assert 0.12 < res.speed.variation < 0.25  # 0.9 -> 1.1 of the stored speed
@@ -99,7 +86,7 @@ def test_speed_ramp_is_found_from_the_whole_shaft_comb(seed):
     from racewave.diagnostics.speed import estimate_speed_ramp
 
     rec = _weak_comb_outer_race(seed)
-    drifting = B.drifting(rec)  # 0.9 -> 1.1 of 25 Hz over the record
+    drifting = perturb.drifting(rec)  # 0.9 -> 1.1 of 25 Hz over the record
     fit = estimate_speed_ramp(np.asarray(drifting.data[0]), drifting.fs_hz, 25.0)
     assert fit.supported and fit.slope == pytest.approx(0.2, abs=0.005)
     assert fit.shaft_hz == pytest.approx(25.0, rel=0.002)
@@ -124,20 +111,20 @@ def test_drift_search_on_a_steady_healthy_record_with_an_unconfirmed_speed_is_no
 @pytest.mark.parametrize("name", ["cwru_105_inner_007.npz", "cwru_130_outer_007.npz", HEALTHY])
 def test_other_sampling_rates(name, fs):
     want = RACES.get(name, "none")
-    assert _loc(B.resampled(_rec(name), fs)) == want
+    assert _loc(perturb.resampled(_rec(name), fs)) == want
 
 
 @pytest.mark.parametrize("name", sorted(RACES) + [HEALTHY])
 def test_dc_offset_of_three_sigma_changes_nothing(name):
     rec = _rec(name)
-    assert _loc(B.with_offset(rec)) == _loc(rec)
+    assert _loc(perturb.with_offset(rec)) == _loc(rec)
 
 
 @pytest.mark.parametrize("families", [("bpfo_hz",), ("bpfi_hz",), ("bpfo_hz", "bpfi_hz"),
                                       ("bpfo_hz", "bpfi_hz", "two_bsf_hz")])
 def test_strong_lines_at_defect_frequencies_of_a_healthy_record_are_no_fault(families):
     rec = _rec(HEALTHY)
-    d = score_record(B.with_lines(rec, BEARING, rec.metadata["rpm"] / 60.0, families=families), BEARING).diagnosis
+    d = score_record(perturb.with_lines(rec, BEARING, rec.metadata["rpm"] / 60.0, families=families), BEARING).diagnosis
     assert d.location == "none", d.reason
 
 
@@ -174,18 +161,18 @@ def test_healthy_record_with_mild_kurtosis_is_none():
 
 @pytest.mark.parametrize("name", ["cwru_105_inner_007.npz", "cwru_130_outer_007.npz"])
 def test_band_limited_sensor(name):
-    assert _loc(B.band_limited(_rec(name))) == RACES[name]
+    assert _loc(perturb.band_limited(_rec(name))) == RACES[name]
 
 
 @pytest.mark.parametrize("name", sorted(RACES))
 def test_clipping_is_flagged_and_never_gives_a_wrong_location(name):
-    res = score_record(B.clipped(_rec(name)), BEARING)
+    res = score_record(perturb.clipped(_rec(name)), BEARING)
     assert res.diagnosis.location in (RACES[name], "uncertain", "none")
     assert res.quality.clipped_fraction > 0 and any("clipping" in f for f in res.quality.findings)
 
 
 def test_spliced_buffers_of_a_healthy_record_are_found_and_cut_out():
-    res = score_record(B.spliced(_rec(HEALTHY)), BEARING)
+    res = score_record(perturb.spliced(_rec(HEALTHY)), BEARING)
     assert res.diagnosis.location == "none", res.diagnosis.reason
     assert len(res.quality.discontinuities_s) >= 2
     assert any("discontinuit" in w for w in res.warnings)
@@ -221,7 +208,7 @@ def test_a_sharp_shaft_line_shows_a_steady_speed_and_a_drifting_one_does_not():
     noise = np.random.default_rng(5).standard_normal(t.size)
     rec = Record((0.3 * np.sin(2 * np.pi * shaft * t) + noise)[None, :], fs, ["acc"], "g")
     assert _steady_shaft_line(amplitude_spectrum(rec.data[0], fs), shaft, fs, 0.02)
-    drifted = np.asarray(B.drifting(rec).data[0])
+    drifted = np.asarray(perturb.drifting(rec).data[0])
     assert not _steady_shaft_line(amplitude_spectrum(drifted, fs), shaft, fs, 0.02)
     # a 3 s record cannot resolve 2 % at the 1x line of 25 Hz (two bins are 2.7 % of it): it tells nothing
     ts = t[: int(3 * fs)]

@@ -39,7 +39,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from real_data import EXPECTED, _bearing_for, _default_folder, _label_files, _verdict  # noqa: E402
+from real_data import _default_folder  # noqa: E402
 
 from racewave.diagnostics.diagnosis import diagnose  # noqa: E402
 from racewave.diagnostics.envelope import (  # noqa: E402
@@ -49,6 +49,7 @@ from racewave.diagnostics.harmonics import harmonic_table  # noqa: E402
 from racewave.diagnostics.indicators import iso20816_zone, velocity_rms  # noqa: E402
 from racewave.diagnostics.io import read_record  # noqa: E402
 from racewave.diagnostics.kinematics import get_bearing  # noqa: E402
+from racewave.diagnostics.labelled import EXPECTED, bearing_for, label_files, verdict  # noqa: E402
 from racewave.diagnostics.order import estimate_shaft_speed  # noqa: E402
 from racewave.diagnostics.scoring import analyse_signal, speed_from_metadata  # noqa: E402
 
@@ -114,7 +115,7 @@ def diagnose_variant(x, fs, bearing, shaft_hz, variant, units="g"):
 
 def run(folder, variants, channels):
     rows = []
-    for sub, label_file in _label_files(folder, None):
+    for sub, label_file in label_files(folder, None):
         labels = pd.read_csv(label_file)
         label_col = "fault" if "fault" in labels.columns else "label"
         records = {r["file"]: read_record(sub / r["file"]) for r in labels.to_dict(orient="records")
@@ -125,7 +126,7 @@ def run(folder, variants, channels):
             if r["file"] not in records:
                 continue
             rec = records[r["file"]]
-            bearing = get_bearing(_bearing_for(sub, r, None))
+            bearing = get_bearing(bearing_for(sub, r, None))
             label = str(r[label_col])
             row = {"file": r["file"], "label": label, "expected": EXPECTED.get(label, label)}
             for ch in channels:
@@ -151,7 +152,7 @@ def summary(df):
     races = df["expected"].isin(["inner_race", "outer_race"])
     for col in df.columns[3:]:
         have = df[col].notna()
-        verdicts = pd.Series([_verdict(e, l) for e, l in zip(df["expected"], df[col].fillna("none"))], index=df.index)
+        verdicts = pd.Series([verdict(e, l) for e, l in zip(df["expected"], df[col].fillna("none"))], index=df.index)
         out.append({
             "variant_channel": col, "records": int(have.sum()),
             "races_correct": f"{int(((verdicts == 'correct') & races & have).sum())}/{int((races & have).sum())}",

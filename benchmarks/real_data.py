@@ -41,23 +41,16 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from racewave.diagnostics.diagnosis import DiagnosisRules  # noqa: E402
-from racewave.diagnostics.errors import InputError  # noqa: E402
-from racewave.diagnostics.io import read_record  # noqa: E402
-from racewave.diagnostics.scoring import score_record, speed_from_metadata  # noqa: E402
+from racewave.diagnostics.labelled import (golden, grid_runs, leave_one_source_out, load_records,  # noqa: E402
+                                           summary, totals, verdict_table)
 
-EXPECTED = {"inner_race": "inner_race", "outer_race": "outer_race", "ball": "rolling_element",
-            "rolling_element": "rolling_element", "normal": "none", "healthy": "none", "none": "none"}
 GOLDEN_REAL = ROOT / "tests" / "data" / "golden_real_data.json"
 GOLDEN_FIXTURES = ROOT / "tests" / "data" / "golden_fixtures.json"
-#: the grid of the leave-one-source-out fit: (false_alarm, min_routes)
-LOSO_GRID = [(a, k) for a in (1e-2, 1e-3, 1e-4, 1e-6) for k in (1, 2)]
 
 
 def _default_folder():
@@ -65,153 +58,11 @@ def _default_folder():
     return Path(env) / "data" if env else ROOT.parent / "shared" / "data"
 
 
-def _bearing_for(folder: Path, row, override):
-    if override:
-        return override
-    if "bearing" in row and isinstance(row["bearing"], str) and row["bearing"]:
-        return row["bearing"]
-    name = str(folder).lower()
-    if "cwru" in name:
-        return "skf-6205"
-    if "mfpt" in name:
-        return "mfpt-nice"
-    raise InputError(f"no bearing for {folder}: add a 'bearing' column or pass --bearing")
-
-
-def _label_files(folder: Path, labels):
-    if labels is not None:
-        return [(folder, Path(labels))]
-    # label files only (FEMTO's records.csv lists run-to-failure snapshots without a fault label)
-    found = [p for p in sorted(folder.rglob("records.csv"))
-             if {"fault", "label"} & set(pd.read_csv(p, nrows=0).columns)]
-    if not found:
-        raise InputError(f"no records.csv label file under {folder}")
-    return [(p.parent, p) for p in found]
-
-
-def _verdict(expected, location):
-    if expected == "none":
-        return {"none": "correct", "uncertain": "uncertain"}.get(location, "false alarm")
-    if location == expected:
-        return "correct"
-    return {"none": "missed", "uncertain": "uncertain"}.get(location, "wrong")
-
-
-def _source(folder_name, file_name):
-    text = f"{folder_name}/{file_name}".lower()
-    return "mfpt" if "mfpt" in text else "cwru" if "cwru" in text else folder_name
-
-
-def load_records(folder: Path, labels=None, bearing=None, *, fixtures=False):
-    """[(source, file, label, bearing, Record, nominal_hz or None)] for every labelled record."""
-    out = []
-    for sub, label_file in _label_files(folder, labels):
-        table = pd.read_csv(label_file)
-        label_col = "label" if fixtures and "label" in table.columns else ("fault" if "fault" in table.columns
-                                                                           else "label")
-        recs = {}
-        for r in table.to_dict(orient="records"):
-            path = sub / r["file"]
-            if path.exists():
-                recs[r["file"]] = (r, read_record(path))
-        known = [hz for _, rec in recs.values() if (hz := speed_from_metadata(rec.metadata)) is not None]
-        median = float(np.median(known)) if known else None
-        for name, (r, rec) in recs.items():
-            nominal = None
-            if speed_from_metadata(rec.metadata) is None:
-                if median is None:
-                    raise InputError(f"{name}: no speed in the record and none in its label file")
-                nominal = median
-            out.append((_source(sub.name, name), name, str(r[label_col]), _bearing_for(sub, r, bearing), rec, nominal))
-    return out
-
-
-def run(folder: Path, labels=None, bearing=None, *, rules=None, fixtures=False, records=None):
-    """Per-record table (pandas) of the verdicts of ``score_record`` with ``rules``."""
-    rows = []
-    for source, name, label, brg, rec, nominal in (records or load_records(folder, labels, bearing,
-                                                                            fixtures=fixtures)):
-        c0 = time.process_time()
-        res = score_record(rec, brg, nominal, rules=rules)
-        cpu = time.process_time() - c0
-        d = res.diagnosis
-        expected = EXPECTED.get(label, label)
-        rows.append({
-            "source": source, "file": name, "label": label, "expected": expected, "location": d.location,
-            "kind": d.kind, "verdict": _verdict(expected, d.location), "rule": d.rule, "route": d.route or "",
-            "channel": d.channel or "", "score": round(d.score, 3), "kurtosis": res.indicators.kurtosis,
-            "kurtosis_pw": res.indicators.prewhitened_kurtosis, "shaft_hz": res.shaft_hz,
-            "speed": res.speed.source, "cpu_s": cpu,
-        })
-    return pd.DataFrame(rows)
-
-
-def totals(df: pd.DataFrame) -> pd.DataFrame:
-    cols = ["correct", "wrong", "missed", "uncertain", "false alarm"]
-    out = df.groupby("label")["verdict"].value_counts().unstack(fill_value=0)
-    for c in cols:
-        if c not in out.columns:
-            out[c] = 0
-    out = out[cols]
-    out.insert(0, "records", out.sum(axis=1))
-    out["correct_%"] = 100.0 * out["correct"] / out["records"]
-    return out
-
-
-def summary(df: pd.DataFrame) -> dict:
-    """The issue's figures: inner/outer-race records right, wrong locations, false alarms, healthy none."""
-    races = df[df["expected"].isin(["inner_race", "outer_race"])]
-    healthy = df[df["expected"] == "none"]
-    balls = df[df["expected"] == "rolling_element"]
-    return {"races": len(races), "races_correct": int((races["verdict"] == "correct").sum()),
-            "wrong": int((df["verdict"] == "wrong").sum()), "false_alarms": int((healthy["verdict"] == "false alarm").sum()),
-            "healthy": len(healthy), "healthy_none": int((healthy["location"] == "none").sum()),
-            "balls": len(balls), "balls_correct": int((balls["verdict"] == "correct").sum()),
-            "ball_blamed_on_race": int(balls["location"].isin(["inner_race", "outer_race"]).sum())}
-
-
 def _line(tag, s):
     pct = 100.0 * s["races_correct"] / max(s["races"], 1)
     return (f"{tag:<38s} inner/outer {s['races_correct']:>2d}/{s['races']:<2d} ({pct:5.1f} %)  wrong {s['wrong']}  "
             f"false alarms {s['false_alarms']}/{s['healthy']}  healthy none {s['healthy_none']}/{s['healthy']}  "
             f"ball right {s['balls_correct']}/{s['balls']} (blamed on a race {s['ball_blamed_on_race']})")
-
-
-def _fit_key(s):
-    """Calibration objective: no false alarm and no wrong location first, then most races right."""
-    return (s["false_alarms"] == 0 and s["wrong"] == 0, s["races_correct"])
-
-
-def grid_runs(records):
-    """{(false_alarm, min_routes): per-record table} over :data:`LOSO_GRID`."""
-    return {(alpha, k): run(None, rules=DiagnosisRules(false_alarm=alpha, min_routes=k), records=records)
-            for alpha, k in LOSO_GRID}
-
-
-def leave_one_source_out(records, by_cfg=None):
-    """For each source: fit (false_alarm, min_routes) on it, evaluate on the others. Returns rows."""
-    by_cfg = grid_runs(records) if by_cfg is None else by_cfg
-    sources = sorted({r[0] for r in records})
-    out = []
-    default = (DiagnosisRules().false_alarm, DiagnosisRules().min_routes)
-    for cal in sources:
-        fits = {cfg: summary(df[df["source"] == cal]) for cfg, df in by_cfg.items()}
-        # best objective; ties go to the theory default, then to the stricter setting
-        best = max(fits, key=lambda c: (_fit_key(fits[c]), c == default, -c[0], c[1]))
-        for ev in sources:
-            if ev == cal:
-                continue
-            df = by_cfg[best]
-            out.append({"calibrated_on": cal, "evaluated_on": ev, "false_alarm": best[0], "min_routes": best[1],
-                        "calibration": summary(df[df["source"] == cal]), "evaluation": summary(df[df["source"] == ev])})
-    return out
-
-
-def golden(df: pd.DataFrame) -> dict:
-    """Per-record verdicts as stored in the golden files (what a review should see change)."""
-    keep = ["location", "kind", "rule", "route", "channel"]
-    return {r["file"]: {**{k: r[k] for k in keep}, "score": round(float(r["score"]), 2),
-                        "shaft_hz": round(float(r["shaft_hz"]), 3)} for r in df.to_dict(orient="records")}
 
 
 def main(argv=None) -> int:
@@ -230,7 +81,7 @@ def main(argv=None) -> int:
         return 2
     t0 = time.perf_counter()
     records = load_records(folder, args.labels, args.bearing, fixtures=args.fixtures)
-    df = run(folder, records=records)
+    df = verdict_table(folder, records=records)
     wall = time.perf_counter() - t0
     pd.set_option("display.width", 220)
     show = df.drop(columns=["expected", "source"]).copy()

@@ -28,8 +28,9 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from real_data import EXPECTED, _default_folder, load_records  # noqa: E402
+from real_data import _default_folder  # noqa: E402
 
+from racewave.diagnostics.labelled import EXPECTED, load_records  # noqa: E402
 from racewave.diagnostics.perturb import (band_limited, clipped, drifting, resampled, spliced,  # noqa: E402
                                           with_lines, with_offset, without_speed)
 from racewave.diagnostics.scoring import score_record, speed_from_metadata  # noqa: E402

@@ -1,4 +1,5 @@
-"""Full real recordings (../shared/data, CWRU + MFPT) through benchmarks/real_data.py — slow tier.
+"""Full real recordings (../shared/data, CWRU + MFPT) through racewave.diagnostics.labelled (the tables
+benchmarks/real_data.py prints) — slow tier.
 
 Skipped where the shared data folder is absent. Asserts the properties the issue asks for, not the
 exact figures (those are in the golden file, tests/validation/test_golden_verdicts.py): no wrong location on any
@@ -8,11 +9,12 @@ four others show no corroborated ladder of their bearing's frequencies in any ro
 CWRU 197/198 (0.014 in outer race) and the 0.028 in inner-race 3001/3002 (Smith & Randall 2015: not
 diagnosable by envelope analysis).
 """
-import importlib.util
 import os
 from pathlib import Path
 
 import pytest
+
+from racewave.diagnostics.labelled import verdict_table
 from _paths import ROOT
 
 SHARED = Path(os.environ["RACEWAVE_SHARED"]) / "data" if os.environ.get("RACEWAVE_SHARED") \
@@ -22,16 +24,8 @@ pytestmark = [pytest.mark.slow,
               pytest.mark.skipif(not SHARED.exists(), reason="no shared real-data folder")]
 
 
-def _bench():
-    spec = importlib.util.spec_from_file_location("real_data", ROOT / "benchmarks" / "real_data.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
 def test_full_records():
-    bench = _bench()
-    df = bench.run(SHARED)
+    df = verdict_table(SHARED)
     assert len(df) == 37
     assert (df["verdict"] == "wrong").sum() == 0
     assert (df["verdict"] == "false alarm").sum() == 0

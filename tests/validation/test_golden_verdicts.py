@@ -8,28 +8,22 @@ Regenerate after an intended change (and say why in the commit):
 Fixtures: the crops of tests/data (fast). Full records: ../shared/data (slow; skipped without it).
 Data: CWRU Bearing Data Center, MFPT Society bearing data (see tests/data/README.md).
 """
-import importlib.util
 import json
 import os
 from pathlib import Path
 
 import pytest
+
+from racewave.diagnostics.labelled import golden, verdict_table
 from _paths import DATA, ROOT
 
 SHARED = Path(os.environ["RACEWAVE_SHARED"]) / "data" if os.environ.get("RACEWAVE_SHARED") \
     else ROOT.parent / "shared" / "data"
 
 
-def _bench():
-    spec = importlib.util.spec_from_file_location("real_data", ROOT / "benchmarks" / "real_data.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
-def _compare(bench, df, path):
+def _compare(df, path):
     want = json.loads(path.read_text())["records"]
-    got = bench.golden(df)
+    got = golden(df)
     assert sorted(got) == sorted(want), "records differ from the golden file"
     changed = []
     for name, w in want.items():
@@ -42,14 +36,12 @@ def _compare(bench, df, path):
 
 
 def test_fixture_verdicts_match_the_golden_file():
-    bench = _bench()
-    df = bench.run(DATA, fixtures=True)
-    _compare(bench, df, bench.GOLDEN_FIXTURES)
+    df = verdict_table(DATA, fixtures=True)
+    _compare(df, DATA / "golden_fixtures.json")
 
 
 @pytest.mark.slow
 @pytest.mark.skipif(not SHARED.exists(), reason="no shared real-data folder")
 def test_full_record_verdicts_match_the_golden_file():
-    bench = _bench()
-    df = bench.run(SHARED)
-    _compare(bench, df, bench.GOLDEN_REAL)
+    df = verdict_table(SHARED)
+    _compare(df, DATA / "golden_real_data.json")

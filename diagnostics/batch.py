@@ -35,12 +35,16 @@ __all__ = ["BatchSettings", "BatchSummary", "score_batch", "score_task", "settin
            "row_from_result"]
 
 #: modules whose source decides a score (the code part of the settings key)
-_ANALYSIS_MODULES = ("scoring.py", "diagnosis.py", "envelope/__init__.py", "envelope/band.py", "envelope/ses.py", "envelope/prewhiten.py",
-                     "envelope/kurtogram.py", "envelope/chain.py", "spectra.py", "indicators.py", "harmonics.py",
-                     "kinematics.py", "order.py", "order_domain.py", "record.py", "features.py", "classify/apply.py", "classify/pipeline.py", "batch.py", "results/__init__.py",
-                     "results/_base.py", "results/verdict.py", "results/analysis.py", "results/score.py", "severity.py",
-                     "io/reader.py", "io/checks.py", "io/units.py", "io/_common.py", "io/text.py", "io/wav.py",
-                     "io/matlab.py", "io/hdf5.py", "io/npz.py", "io/tdms.py", "io/uff.py")
+# What a score depends on: every module of the package except the presentation and storage layers (reports,
+# command line, results store, process pools). Listed by exclusion so that a new analysis module can never be
+# left out of the hash (a stale list would keep old scores after the analysis changed).
+_NOT_ANALYSIS = ("report", "cli", "store", "parallel.py")
+
+
+def _analysis_sources(root: Path) -> list[Path]:
+    """The package's ``.py`` files that can change a score, sorted by relative path."""
+    return sorted(p for p in root.rglob("*.py")
+                  if p.relative_to(root).parts[0] not in _NOT_ANALYSIS and "__pycache__" not in p.parts)
 
 
 @dataclass(frozen=True)
@@ -95,11 +99,9 @@ def code_version() -> str:
 
         root = Path(__file__).resolve().parent
         h = hashlib.sha256()
-        for rel in _ANALYSIS_MODULES:
-            p = root / rel
-            if p.is_file():
-                h.update(rel.encode())
-                h.update(p.read_bytes())
+        for p in _analysis_sources(root):
+            h.update(p.relative_to(root).as_posix().encode())
+            h.update(p.read_bytes())
         _CODE_VERSION = f"{__version__}+src.{h.hexdigest()[:12]}"
     return _CODE_VERSION
 

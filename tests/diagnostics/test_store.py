@@ -209,3 +209,29 @@ def test_manifest_gives_asset_point_and_settings(tmp_path):
     wav = rows["tm3_07.06.2024_0815.wav"]
     assert wav["units"] == "g" and wav["recorded_at"] == "2024-06-07T08:15:00"
     assert wav["rms"] == pytest.approx(rows["x.npz"]["rms"], rel=2e-3)  # the same signal, through the sensitivity
+
+
+def test_code_version_covers_every_module_a_score_runs(tmp_path):
+    """Incremental re-scoring keys on a hash of the analysis sources: every diagnostics module that scoring a
+    record loads (in a fresh interpreter) must be in it, or a change there would leave stale scores."""
+    import racewave.diagnostics.batch as batch
+
+    probe = ("import sys; from racewave.diagnostics.batch import BatchSettings, score_batch; "
+             "from racewave.diagnostics.store import open_store; "
+             "from racewave.diagnostics.store.assets import collect_items; "
+             f"items, _ = collect_items([{str(DATA / 'cwru_130_outer_007.npz')!r}]); "
+             f"store = open_store({str(tmp_path / 's.sqlite')!r}); "
+             "s = score_batch(items, store, BatchSettings(bearing='skf-6205')); store.close(); "
+             "assert s.n_scored == 1, s; "
+             "print('\\n'.join(m.__file__ for n, m in list(sys.modules.items()) "
+             "if n.startswith('racewave.diagnostics') and getattr(m, '__file__', None)))")
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True).stdout
+    root = Path(batch.__file__).resolve().parent
+    hashed = set(batch._analysis_sources(root))
+    loaded = {Path(f).resolve() for f in out.split()}
+    presentation = ("report", "cli", "store", "parallel.py")
+    analysis = {p for p in loaded if p.relative_to(root).parts[0] not in presentation}
+    assert analysis and analysis <= hashed, sorted(str(p.relative_to(root)) for p in analysis - hashed)
+    for rel in ("diagnosis/rules.py", "speed.py", "routes.py", "envelope/chain.py"):
+        assert root / rel in hashed, rel
+    assert not any(p.relative_to(root).parts[0] in presentation for p in hashed)

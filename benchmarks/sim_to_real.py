@@ -49,9 +49,10 @@ from racewave.simulator.cli.train_for import GENERIC_MODES, healthy_signal, trai
 LABEL = {"inner_race": "inner", "outer_race": "outer", "normal": "healthy", "ball": "ball"}
 RULE = {"inner_race": "inner", "outer_race": "outer", "none": "healthy", "rolling_element": "ball"}
 SOURCES = {"cwru": ("cwru-12k-de", "skf-6205", 1797 / 60.0, 12000.0), "mfpt": ("mfpt", "mfpt-nice", 25.0, 48828.0)}
-#: radial loads of the rig grid per source [kN]: CWRU a 2 hp motor's rotor and coupling (rig-ball-faults.toml);
-#: MFPT 0-300 lbs (0-1.33 kN, shared/data/README.md) plus the shaft. --quick keeps the middle one.
-LOADS_KN = {"cwru": (0.2, 0.5, 1.0), "mfpt": (0.2, 0.7, 1.4)}
+#: radial loads of the rig grid per source [kN], on the rig's rotor, whose DE bearing carries about half:
+#: CWRU a 2 hp motor's rotor and coupling (rig-ball-faults.toml); MFPT 25-300 lbs on the test bearing
+#: (0.11-1.33 kN, shared/data/README.md), so 0.2-2.7 kN on the rotor. --quick keeps the middle one.
+LOADS_KN = {"cwru": (0.2, 0.5, 1.0), "mfpt": (0.2, 1.0, 2.7)}
 NOMINAL_RPM = {0: 1797.0, 1: 1772.0}  # CWRU README: records without X###RPM
 
 

@@ -186,13 +186,18 @@ class WavinessFeatures(TransformerMixin, BaseEstimator):
         Lines above ``max_line_fraction·fs`` give NaN (anti-alias filter region).
     chunk_size : int
         Windows processed per FFT batch (memory bound).
-    feature_set : {"all", "path-invariant"}
+    feature_set : {"all", "path-invariant", "envelope"}
         ``"path-invariant"`` keeps only the features that do not depend on the spectral shape of the
         excitation and of the transfer path to the sensor: the time-domain shape indicators (crest factor,
         kurtosis, skewness, peak over RMS), the line *prominences* over their local floor (and their family
         aggregates) and the squared-envelope prominences; it drops the absolute level, the line levels re the
         window RMS, the family energies and the band energies, which a simulation reproduces only as well as
         it knows the machine's structure (a model trained for one machine, ``racewave train-for``).
+        ``"envelope"`` keeps of these only the time-domain shape indicators and the squared-envelope features:
+        the raw-spectrum line prominences depend on what the path passes at the fault orders themselves (tens
+        to hundreds of Hz, where an accelerometer on a structure sees the bearing's quasi-static load variation
+        weakly and other sources strongly), while the envelope of the resonance band demodulates the impacts
+        whatever the path (the standard bearing diagnosis, Randall & Antoni 2011, MSSP 25(2) 485–520).
     """
 
     def __init__(self, bearing="hx-traction-motor-de", pinion_teeth=TRACTION_MOTOR_PINION_TEETH, n_harmonics=12, n_gmf_harmonics=5,
@@ -288,8 +293,8 @@ class WavinessFeatures(TransformerMixin, BaseEstimator):
             raise InputError(f"ses_band must satisfy 0 < low < high < 0.5 (fractions of fs), got {self.ses_band!r}")
         if not 0.05 <= float(self.max_line_fraction) <= 0.5:
             raise InputError(f"max_line_fraction must be in [0.05, 0.5], got {self.max_line_fraction!r}")
-        if getattr(self, "feature_set", "all") not in ("all", "path-invariant"):
-            raise InputError(f"feature_set must be 'all' or 'path-invariant', got {self.feature_set!r}")
+        if getattr(self, "feature_set", "all") not in ("all", "path-invariant", "envelope"):
+            raise InputError(f"feature_set must be 'all', 'path-invariant' or 'envelope', got {self.feature_set!r}")
 
     #: name endings of the path-invariant features (``feature_set``)
     _INVARIANT_SUFFIXES = ("_prom_db", "_prom_max_db", "_prom_mean_db", "_even_minus_odd_db")
@@ -302,6 +307,8 @@ class WavinessFeatures(TransformerMixin, BaseEstimator):
         base = name.split("_", 1)[1] if name[:1] == "c" and name.split("_", 1)[0][1:].isdigit() else name
         if base.startswith("minus_c0_"):
             return False  # cross-channel level differences depend on the path
+        if self.feature_set == "envelope":
+            return base in self._INVARIANT_NAMES or (base.startswith("ses_") and base.endswith("_prom_db"))
         return base in self._INVARIANT_NAMES or base.endswith(self._INVARIANT_SUFFIXES)
 
     @staticmethod

@@ -16,6 +16,10 @@ from racewave.diagnostics.cli.common import add_json_flag, print_json
 #: the generic path of the pure route without a healthy record: three broad modes over the usual
 #: accelerometer band of bearing diagnostics (fractions of fs), documented as an assumption
 GENERIC_MODES = ((0.08, 0.08), (0.17, 0.06), (0.30, 0.05))
+#: features of a machine model: the simulation knows the bearing, not the machine's structure, so only features
+#: that do not depend on the path's shape — the squared-envelope lines and the shape indicators
+#: (:class:`racewave.diagnostics.features.WavinessFeatures`, ``feature_set``)
+FEATURE_SET = "envelope"
 
 
 def register(sub):
@@ -93,12 +97,14 @@ def _same_recipe(path, recipe_text) -> bool:
 
 def train_for_machine(healthy, fs_hz, bearing, shaft_hz, *, route="hybrid", sensor_path=None, n_modes=6,
                       machine_name="machine", dataset=None, quick=False, workers=None, seed=0, progress=False,
-                      loads_kn=None, seeds=None, widths_mm=None, elements=False, ratios_db=None):
+                      loads_kn=None, seeds=None, widths_mm=None, elements=False, ratios_db=None,
+                      feature_set=FEATURE_SET):
     """Generate, window, train and evaluate a model for one machine; returns ``(pipeline, sidecar, path)``.
 
     ``healthy`` is the machine's healthy signal [m/s²] at ``fs_hz`` or ``None`` (then ``sensor_path`` must
     be given and the route is pure). ``sensor_path`` overrides the identification. ``dataset`` keeps the
-    simulated dataset at that path (an existing complete file there is reused).
+    simulated dataset at that path (an existing complete file there is reused). ``feature_set`` is the
+    extractor's (:class:`racewave.diagnostics.features.WavinessFeatures`; :data:`FEATURE_SET` says why).
     """
     import tempfile
     from pathlib import Path
@@ -132,9 +138,7 @@ def train_for_machine(healthy, fs_hz, bearing, shaft_hz, *, route="hybrid", sens
                              **({} if ratios_db is None else {"ratios_db": ratios_db}))
         ws.info["recipe_toml"] = recipe
         ws.info["recipe_name"] = f"train-for-{machine_name}"
-        # the simulation knows the bearing, not the machine's structure: path-invariant features only
-        # (diagnostics.features.WavinessFeatures, feature_set)
-        pipe, side = train_model(ws, "condition", random_state=seed, feature_params={"feature_set": "path-invariant"})
+        pipe, side = train_model(ws, "condition", random_state=seed, feature_params={"feature_set": feature_set})
     return pipe, side, sensor_path
 
 

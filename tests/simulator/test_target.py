@@ -199,3 +199,22 @@ def test_unbalance_modulates_outer_race_impacts_at_shaft_rate():
     df = 12000.0 / (x.size - x.size % 2)  # bin spacing of the SES [Hz]
     assert hz[4] - hz[2] == pytest.approx(CWRU_HZ, abs=1.5 * df) and hz[2] - hz[3] == pytest.approx(CWRU_HZ, abs=1.5 * df)
     assert hz[0] == pytest.approx(CWRU_HZ, abs=1.5 * df)
+
+
+def test_envelope_feature_set_is_the_shape_and_squared_envelope_part_of_the_path_invariant_one():
+    fs, n = 12000.0, 6000
+    bpfo = bearing_frequencies("skf-6205", CWRU_HZ).bpfo_hz
+    a = _impulse_train(fs, bpfo, n, 3000.0, 1.0, np.random.default_rng(7))
+    table = window_table(np.stack([a, 20.0 * a]), fs, CWRU_HZ)
+    env = WavinessFeatures(bearing="skf-6205", pinion_teeth=None, feature_set="envelope").fit(table)
+    inv = WavinessFeatures(bearing="skf-6205", pinion_teeth=None, feature_set="path-invariant").fit(table)
+    E, P = env.transform(table), inv.transform(table)
+    names = set(E.columns)
+    assert names < set(P.columns)
+    assert names == {"crest", "kurtosis", "skewness", "ppv_over_rms", "ses_kurtosis"} | {
+        c for c in P.columns if c.startswith("ses_") and c.endswith("_prom_db")}
+    assert {"ses_shaft_h1_prom_db", "ses_rpfo_h1_prom_db", "ses_wpf_h1_prom_db"} <= names
+    assert not any(c.startswith(("rpfo_", "wpf_", "shaft_")) for c in names)  # no raw-spectrum line
+    np.testing.assert_allclose(E.iloc[0].to_numpy(), E.iloc[1].to_numpy(), rtol=1e-9, atol=1e-9)  # gain-free
+    np.testing.assert_array_equal(E.to_numpy(), P[E.columns].to_numpy())
+    assert E["ses_rpfo_h1_prom_db"].iloc[0] > 10.0 and E["ses_wpf_h1_prom_db"].iloc[0] < 6.0

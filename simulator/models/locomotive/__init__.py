@@ -2,7 +2,8 @@
 
 One responsibility per module:
 
-* ``config`` — frozen, validated configuration sections, :class:`LocomotiveConfig`, presets, TOML loading
+* ``sections`` — the frozen, validated configuration sections (one per topic)
+* ``config`` — :class:`LocomotiveConfig` (one of each section and the DE bearing), presets, TOML loading
 * ``contact`` — wheel–rail contact mechanics: Hertz constant, contact ellipse, Kalker C11 (docs/model.md §2.2, §2.3)
 * ``gear`` — spur gear geometry and mesh-stiffness Fourier coefficients (docs/model.md §2.4)
 * ``channels`` — the output channel table (name, kernel index, unit, long name, role), declared once

@@ -26,7 +26,7 @@ import numpy as np
 
 from racewave.diagnostics.errors import InputError
 
-from .config import Gear
+from .sections import Gear
 
 __all__ = ["gear_geometry", "corner_gap", "extended_contact", "tvms_coefficients"]
 

@@ -149,6 +149,46 @@ def wavenumber_sweep(sweep: Sweep, race: str, *, fig_stats: str, fig_spectra: st
     fr = bearing_frequencies(get_bearing(BEARING), shaft)
     z = get_bearing(BEARING).n_elements
     fs = sweep.fs_hz
+    label = "inner" if race == "inner" else "outer"
+    f_max = min(fs / 2, 4000.0)
+    case = _SweepCase(sweep, race, label, nws, pos, units, shaft, fr, z, fs, f_max, _markers(race, shaft, f_max),
+                      base=fr.bpfi_hz if race == "inner" else fr.bpfo_hz, name="WPF" if race == "inner" else "RPFO",
+                      harm=WPF_HARMONICS if race == "inner" else RPFO_HARMONICS)
+    figs, claims = [], []
+    for step, number in ((_indicator_claims, fig_stats), (_spectrum_claims, fig_spectra),
+                         (_body_claims, fig_bodies), (_force_claims, fig_force)):
+        step_figs, step_claims = step(case, number)
+        figs += step_figs
+        claims += step_claims
+    return figs, claims
+
+
+@dataclass(frozen=True)
+class _SweepCase:
+    """What the steps of :func:`wavenumber_sweep` share: the sweep, its race, the ok wavenumbers and their run
+    positions, the bearing frequencies [Hz] at the sweep's shaft speed, the spectrum markers and the waviness
+    line family (``base`` [Hz], ``name``, ``harm``: the high-band harmonics)."""
+
+    sweep: Sweep
+    race: str
+    label: str
+    nws: list
+    pos: dict
+    units: str
+    shaft: float
+    fr: object
+    z: int
+    fs: float
+    f_max: float
+    markers: list
+    base: float
+    name: str
+    harm: tuple
+
+
+def _indicator_claims(case: _SweepCase, fig_stats: str):
+    """RMS/PPV versus wavenumber (P Figs. 12, 14): the figure, the peaks at Z and 2Z, wavy above healthy."""
+    sweep, race, label, nws, pos, units, z = case.sweep, case.race, case.label, case.nws, case.pos, case.units, case.z
     stats = {d: {"rms": [], "ppv": []} for d in ("vertical", "longitudinal")}
     for nw in nws:
         for d, ch in (("vertical", VERTICAL), ("longitudinal", LONGITUDINAL)):
@@ -161,7 +201,6 @@ def wavenumber_sweep(sweep: Sweep, race: str, *, fig_stats: str, fig_spectra: st
     if 0 in nws:
         i0 = nws.index(0)
         healthy = {"rms": {d: stats[d]["rms"][i0] for d in stats}, "ppv": {d: stats[d]["ppv"][i0] for d in stats}}
-    label = "inner" if race == "inner" else "outer"
     figs = [indicator_sweep_figure(
         fig_stats, x_nw, {d: stats[d]["rms"] for d in stats}, {d: stats[d]["ppv"] for d in stats},
         xlabel=f"{label}-race wavenumber N_w", units=units,
@@ -182,7 +221,14 @@ def wavenumber_sweep(sweep: Sweep, race: str, *, fig_stats: str, fig_spectra: st
         claims.append(Claim(f"{label}-above-healthy", "docs/model.md §7.4 item 2",
                             f"{label.capitalize()} race: every wavy case vibrates at least as much as the healthy "
                             "bearing (within 2 %)", text, ok_, f"fig{fig_stats}"))
+    return figs, claims
 
+
+def _spectrum_claims(case: _SweepCase, fig_spectra: str):
+    """Motor spectra of the healthy and N_w = 12, Z, 2Z cases (P Figs. 13, 15) and their line claims."""
+    sweep, race, label, pos, units, z, fs = case.sweep, case.race, case.label, case.pos, case.units, case.z, case.fs
+    shaft, f_max, markers, base, name, harm = case.shaft, case.f_max, case.markers, case.base, case.name, case.harm
+    figs, claims = [], []
     # spectra at 12 / 17 / 34 (P Figs. 13, 15; docs/model.md §3.10 item 14: 12/17/34)
     f_max = min(fs / 2, 4000.0)
     spec = {}
@@ -190,13 +236,9 @@ def wavenumber_sweep(sweep: Sweep, race: str, *, fig_stats: str, fig_spectra: st
         if nw in pos and pos[nw] is not None:
             f, a = spectrum(sweep.signal(pos[nw], VERTICAL), fs)
             spec[nw] = (f, a)
-    markers = _markers(race, shaft, f_max)
     shown = {("healthy" if nw == 0 else f"N_w = {nw}"): spec[nw] for nw in spec}
     figs.append(motor_spectra_figure(fig_spectra, label, shown, units=units, f_max_hz=f_max,
                                      markers_by_case={k: markers for k in shown}))
-    base = fr.bpfi_hz if race == "inner" else fr.bpfo_hz
-    name = "WPF" if race == "inner" else "RPFO"
-    harm = WPF_HARMONICS if race == "inner" else RPFO_HARMONICS
     gmf = _gmf_lines(shaft, fs / 2)
     if z in spec:
         f, a = spec[z]
@@ -218,7 +260,14 @@ def wavenumber_sweep(sweep: Sweep, race: str, *, fig_stats: str, fig_spectra: st
         claims.append(Claim(f"{label}-healthy-gmf", "P §3.1 (Fig. 13); docs/model.md §7.4 item 1",
                             "Healthy bearing: the motor spectrum above 100 Hz is dominated by the gear mesh",
                             text, ok_, f"fig{fig_spectra}"))
+    return figs, claims
 
+
+def _body_claims(case: _SweepCase, fig_bodies: str):
+    """Spectra of the bodies at N_w = Z (P Figs. 8, 9) and the sensitivity order of the added band RMS."""
+    sweep, label, pos, units, z, fs, f_max = case.sweep, case.label, case.pos, case.units, case.z, case.fs, case.f_max
+    markers, base, harm = case.markers, case.base, case.harm
+    figs, claims = [], []
     # bodies (P Figs. 8, 9) and sensitivity (docs/model.md §7.4 item 7)
     if z in pos and pos[z] is not None:
         bodies = {}
@@ -243,22 +292,31 @@ def wavenumber_sweep(sweep: Sweep, race: str, *, fig_stats: str, fig_spectra: st
                                     f"{label.capitalize()} race, N_w = {z}, {tag}: the waviness adds more vibration to "
                                     f"motor and wheelset than to bogie and car body (RMS added in {lo:.0f}–{hi:.0f} Hz)",
                                     text, ok_, f"fig{fig_bodies}"))
-        if ROLLER_FORCE in sweep.channels:
-            force = sweep.signal(pos[z], ROLLER_FORCE)
-            t = np.arange(force.size) / fs
-            wave_meet = z * (shaft - fr.ftf_hz) if race == "inner" else z * fr.ftf_hz  # docs/model.md §7.2
-            fmarks = [Marker(fr.ftf_hz, "f_c", "FTF"), Marker(2 * fr.ftf_hz, "2f_c", "FTF", False),
-                      Marker(wave_meet, name, "WPF" if race == "inner" else "RPFO")]
-            figs.append(contact_force_figure(fig_force, label, t, force, fs_hz=fs, markers=fmarks, f_max_hz=800.0))
-            fF, aF = spectrum(force, fs)
-            ok_, text = check_dominant_line(fF, aF, fr.ftf_hz, f_min_hz=2.0, name="f_c")
-            claims.append(Claim(f"{label}-force-cage", "P §3 (Figs. 10–11); docs/model.md §7.4 item 6",
-                                f"{label.capitalize()} race: the cage frequency dominates the contact force of one roller",
-                                text, ok_, f"fig{fig_force}"))
-            ok_, text = check_line_present(fF, aF, wave_meet, name=name, tolerance=LINE_TOLERANCE)
-            claims.append(Claim(f"{label}-force-wave", "P §3 (Figs. 10–11); docs/model.md §7.2, §7.4 item 6",
-                                f"{label.capitalize()} race, N_w = {z}: the wave-meeting frequency {name} is superposed "
-                                "on the roller force", text, ok_, f"fig{fig_force}"))
+    return figs, claims
+
+
+def _force_claims(case: _SweepCase, fig_force: str):
+    """One roller's contact force at N_w = Z (P Figs. 10, 11): cage frequency and wave-meeting line."""
+    sweep, race, label, pos, shaft, fr, z, fs = (case.sweep, case.race, case.label, case.pos, case.shaft, case.fr,
+                                                 case.z, case.fs)
+    name = case.name
+    figs, claims = [], []
+    if z in pos and pos[z] is not None and ROLLER_FORCE in sweep.channels:
+        force = sweep.signal(pos[z], ROLLER_FORCE)
+        t = np.arange(force.size) / fs
+        wave_meet = z * (shaft - fr.ftf_hz) if race == "inner" else z * fr.ftf_hz  # docs/model.md §7.2
+        fmarks = [Marker(fr.ftf_hz, "f_c", "FTF"), Marker(2 * fr.ftf_hz, "2f_c", "FTF", False),
+                  Marker(wave_meet, name, "WPF" if race == "inner" else "RPFO")]
+        figs.append(contact_force_figure(fig_force, label, t, force, fs_hz=fs, markers=fmarks, f_max_hz=800.0))
+        fF, aF = spectrum(force, fs)
+        ok_, text = check_dominant_line(fF, aF, fr.ftf_hz, f_min_hz=2.0, name="f_c")
+        claims.append(Claim(f"{label}-force-cage", "P §3 (Figs. 10–11); docs/model.md §7.4 item 6",
+                            f"{label.capitalize()} race: the cage frequency dominates the contact force of one roller",
+                            text, ok_, f"fig{fig_force}"))
+        ok_, text = check_line_present(fF, aF, wave_meet, name=name, tolerance=LINE_TOLERANCE)
+        claims.append(Claim(f"{label}-force-wave", "P §3 (Figs. 10–11); docs/model.md §7.2, §7.4 item 6",
+                            f"{label.capitalize()} race, N_w = {z}: the wave-meeting frequency {name} is superposed "
+                            "on the roller force", text, ok_, f"fig{fig_force}"))
     return figs, claims
 
 

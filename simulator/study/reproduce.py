@@ -342,8 +342,6 @@ def reproduce_paper(output, *, quick=False, recipes=None, workers=None, schedule
     from racewave import __version__
     from racewave.diagnostics.report import write_reproduction_report
 
-    from .paper import amplitude_sweep, rig_signatures, wavenumber_sweep
-
     unknown = sorted(set(modes) - set(MODES))
     if unknown:
         raise InputError(f"modes must be among {list(MODES)}, got {unknown}")
@@ -354,6 +352,39 @@ def reproduce_paper(output, *, quick=False, recipes=None, workers=None, schedule
         raise InputError(f"output must be a folder, got the file {out}")
     texts = _read_recipes(recipes_folder(recipes), quick, modes)  # every recipe checked before anything is created
     data_dir = out / "data"
+    targets = _dataset_targets(out, data_dir, texts, quick, overwrite)
+    data_dir.mkdir(parents=True, exist_ok=True)
+    log(f"racewave reproduce{' --quick' if quick else ''} ({', '.join(modes)}): generating into {data_dir}")
+    paths, provenance = {}, {"mode": "quick" if quick else "full", "racewave": __version__,
+                             "stiffness-excitation modes": ", ".join(modes)}
+    for key, text in texts.items():
+        paths[key] = _generate(text, targets[key], workers, scheduler, log)
+
+    figures, claims_by_mode = [], {}
+    failed_runs = 0
+    for mode in modes:
+        f, c, nfail = _mode_results(mode, paths, provenance, log)
+        figures += f
+        claims_by_mode[mode] = c
+        failed_runs += nfail
+    load_points_by_mode, fig, nfail = _load_results(modes, paths, provenance)
+    failed_runs += nfail
+    if fig is not None:
+        figures.append(fig)
+    figures.sort(key=_figure_order)
+    if failed_runs:
+        provenance["runs not ok"] = str(failed_runs)
+    provenance["wall time"] = f"{time.perf_counter() - t_start:.0f} s"
+    emulation = claims_by_mode.get(EMULATION, [])
+    index = write_reproduction_report(figures, claims_by_mode[DEFAULT], out / "index.html", provenance=provenance,
+                                      quick=quick, emulation_claims=emulation or None)
+    return ReproductionResult(report=Path(index), claims=list(claims_by_mode[DEFAULT]), provenance=provenance,
+                              emulation_claims=list(emulation), load_points=load_points_by_mode)
+
+
+def _dataset_targets(out: Path, data_dir: Path, texts: dict, quick: bool, overwrite: bool) -> dict:
+    """The dataset file of every (recipe, mode) of ``texts`` in ``data_dir``; without ``overwrite``, an
+    ``InputError`` naming the first existing report file or dataset of another recipe (before anything runs)."""
     targets = {}
     for (name, mode), text in texts.items():
         stem = name + ("-quick" if quick and name != RIG_RECIPE else "") + ("-emulation" if mode == EMULATION else "")
@@ -365,53 +396,59 @@ def reproduce_paper(output, *, quick=False, recipes=None, workers=None, schedule
         if clash:
             more = f" (and {len(clash) - 1} more)" if len(clash) > 1 else ""
             raise InputError(f"-o: {clash[0]} exists{more}; pass --overwrite to replace it")
-    data_dir.mkdir(parents=True, exist_ok=True)
-    log(f"racewave reproduce{' --quick' if quick else ''} ({', '.join(modes)}): generating into {data_dir}")
-    paths, provenance = {}, {"mode": "quick" if quick else "full", "racewave": __version__,
-                             "stiffness-excitation modes": ", ".join(modes)}
-    for key, text in texts.items():
-        paths[key] = _generate(text, targets[key], workers, scheduler, log)
+    return targets
 
-    figures, claims_by_mode = [], {}
-    failed_runs = 0
-    for mode in modes:
-        emulate = mode == EMULATION
-        claims = claims_by_mode.setdefault(mode, [])
-        figures += geometry_figures(mode)
-        tag = " (paper emulation)" if emulate else ""
-        for name, race, numbers in (("paper-inner-wavenumber", "inner", ("12", "13", "8", "10")),
-                                    ("paper-outer-wavenumber", "outer", ("14", "15", "9", "11"))):
-            sweep, attrs, nfail = _load_sweep(paths[(name, mode)])
-            failed_runs += nfail
-            provenance[f"{name}{tag}"] = f"{paths[(name, mode)]} (recipe sha256 {str(attrs.get('recipe_sha256'))[:12]}, " \
-                                         f"{len(sweep.conditions)} ok runs, {nfail} not ok)"
-            f, c = wavenumber_sweep(sweep, race, fig_stats=numbers[0], fig_spectra=numbers[1], fig_bodies=numbers[2],
-                                    fig_force=numbers[3])
-            # the emulation adds the indicator sweep and the spectra (what its claims are about)
-            figures += [_as_emulation(x) for x in f if x.number in numbers[:2]] if emulate else f
-            claims += c
-            provenance.setdefault("git commit", str(attrs.get("git_commit")))
-        sweep, attrs, nfail = _load_sweep(paths[("paper-amplitude", mode)])
+
+def _mode_results(mode: str, paths: dict, provenance: dict, log):
+    """Figures, claims and the number of runs not ok of one stiffness-excitation ``mode``: the wavenumber and
+    amplitude sweeps, and in the default mode the rig signatures and the fault figures; the datasets used go
+    into ``provenance``."""
+    from .paper import amplitude_sweep, rig_signatures, wavenumber_sweep
+
+    figures, claims, failed_runs = [], [], 0
+    emulate = mode == EMULATION
+    figures += geometry_figures(mode)
+    tag = " (paper emulation)" if emulate else ""
+    for name, race, numbers in (("paper-inner-wavenumber", "inner", ("12", "13", "8", "10")),
+                                ("paper-outer-wavenumber", "outer", ("14", "15", "9", "11"))):
+        sweep, attrs, nfail = _load_sweep(paths[(name, mode)])
         failed_runs += nfail
-        provenance[f"paper-amplitude{tag}"] = f"{paths[('paper-amplitude', mode)]} (recipe sha256 " \
-                                              f"{str(attrs.get('recipe_sha256'))[:12]}, {len(sweep.conditions)} ok runs, " \
-                                              f"{nfail} not ok)"
-        f, c = amplitude_sweep(sweep)
-        figures += [] if emulate else f
+        provenance[f"{name}{tag}"] = f"{paths[(name, mode)]} (recipe sha256 {str(attrs.get('recipe_sha256'))[:12]}, " \
+                                     f"{len(sweep.conditions)} ok runs, {nfail} not ok)"
+        f, c = wavenumber_sweep(sweep, race, fig_stats=numbers[0], fig_spectra=numbers[1], fig_bodies=numbers[2],
+                                fig_force=numbers[3])
+        # the emulation adds the indicator sweep and the spectra (what its claims are about)
+        figures += [_as_emulation(x) for x in f if x.number in numbers[:2]] if emulate else f
         claims += c
-        if not emulate:
-            rig, attrs, nfail = _load_sweep(paths[(RIG_RECIPE, DEFAULT)])
-            provenance[RIG_RECIPE] = f"{paths[(RIG_RECIPE, DEFAULT)]} (recipe sha256 {str(attrs.get('recipe_sha256'))[:12]})"
-            f, c = rig_signatures(rig)
-            figures += f
-            claims += c
-            from .faults import fault_figures
+        provenance.setdefault("git commit", str(attrs.get("git_commit")))
+    sweep, attrs, nfail = _load_sweep(paths[("paper-amplitude", mode)])
+    failed_runs += nfail
+    provenance[f"paper-amplitude{tag}"] = f"{paths[('paper-amplitude', mode)]} (recipe sha256 " \
+                                          f"{str(attrs.get('recipe_sha256'))[:12]}, {len(sweep.conditions)} ok runs, " \
+                                          f"{nfail} not ok)"
+    f, c = amplitude_sweep(sweep)
+    figures += [] if emulate else f
+    claims += c
+    if not emulate:
+        rig, attrs, nfail = _load_sweep(paths[(RIG_RECIPE, DEFAULT)])
+        provenance[RIG_RECIPE] = f"{paths[(RIG_RECIPE, DEFAULT)]} (recipe sha256 {str(attrs.get('recipe_sha256'))[:12]})"
+        f, c = rig_signatures(rig)
+        figures += f
+        claims += c
+        from .faults import fault_figures
 
-            f, c = fault_figures(log)
-            figures += f
-            claims += c
-            provenance["faults (figures F1-F3, claims rig-fault-*)"] = (
-                "direct bearing-rig runs with fixed seeds, default random slip (simulator/study/faults.py)")
+        f, c = fault_figures(log)
+        figures += f
+        claims += c
+        provenance["faults (figures F1-F3, claims rig-fault-*)"] = (
+            "direct bearing-rig runs with fixed seeds, default random slip (simulator/study/faults.py)")
+    return figures, claims, failed_runs
+
+
+def _load_results(modes, paths: dict, provenance: dict):
+    """Points of the load sweep per mode (``physics``/``emulation``), its figure (or None) and the number of
+    runs not ok; the datasets used go into ``provenance``."""
+    failed_runs = 0
     load_points_by_mode = {}
     for mode in modes:
         if (LOAD_RECIPE, mode) in paths:
@@ -423,18 +460,9 @@ def reproduce_paper(output, *, quick=False, recipes=None, workers=None, schedule
             provenance[f"{LOAD_RECIPE}{tag}"] = f"{paths[(LOAD_RECIPE, mode)]} (recipe sha256 " \
                                                 f"{str(attrs.get('recipe_sha256'))[:12]}, {len(sweep.conditions)} ok runs)"
             load_points_by_mode["physics" if mode == DEFAULT else "emulation"] = load_points(sweep)
+    fig = None
     if load_points_by_mode:
         from .load import load_sweep_figure
 
         fig = load_sweep_figure(load_points_by_mode)
-        if fig is not None:
-            figures.append(fig)
-    figures.sort(key=_figure_order)
-    if failed_runs:
-        provenance["runs not ok"] = str(failed_runs)
-    provenance["wall time"] = f"{time.perf_counter() - t_start:.0f} s"
-    emulation = claims_by_mode.get(EMULATION, [])
-    index = write_reproduction_report(figures, claims_by_mode[DEFAULT], out / "index.html", provenance=provenance,
-                                      quick=quick, emulation_claims=emulation or None)
-    return ReproductionResult(report=Path(index), claims=list(claims_by_mode[DEFAULT]), provenance=provenance,
-                              emulation_claims=list(emulation), load_points=load_points_by_mode)
+    return load_points_by_mode, fig, failed_runs

@@ -74,62 +74,10 @@ def convergence(duration_s: float, **opts) -> dict:
     return {"rms_x": x1, "rms_z": z1, "change_x_pct": 100 * abs(x2 / x1 - 1), "change_z_pct": 100 * abs(z2 / z1 - 1)}
 
 
-def _ivp_setup(window_s: float):
-    from racewave.simulator.core import rig as kr
-    from racewave.simulator.models.rig import RigModel, rig_options, static_equilibrium
-
-    base = rig_options(RigModel(), race="inner", wavenumber=17, amplitude_um=4.0, stiffness_excitation="off",
-                       transient_s=0.0, duration_s=window_s)
-    nz = base.bearing.n_rollers
-    fpar, ipar = base.bearing.pack()
-    gpar = base.pack()
-    eq = static_equilibrium(base)
-    q = np.zeros(kr.N_Q)
-    q[kr.Q_XH] = gpar[kr.G_LOAD_X] / base.housing_stiffness_n_m  # same start as integrate_rig
-    q[kr.Q_ZH] = gpar[kr.G_LOAD_Z] / base.housing_stiffness_n_m
-    q[kr.Q_XR], q[kr.Q_ZR] = eq["x_m"] + q[kr.Q_XH], eq["z_m"] + q[kr.Q_ZH]
-    y0 = np.concatenate([eq["bearing_state"], q, np.zeros(kr.N_Q)])
-    # absolute tolerances per state group: angles, rates, (frozen) lagged loads, displacements, velocities
-    scale = np.concatenate([np.full(nz, 1e-3), np.full(nz, 1e-1), np.full(nz, 1e-3), np.full(nz, 1e-1),
-                            [1e-3, 1e-1], np.full(nz, 1.0), np.full(kr.N_Q, 1e-6),
-                            np.array([1e-3, 1e-3, 1e-1, 1e-3, 1e-3, 1e-3])])
-    return base, fpar, ipar, gpar, y0, scale
-
-
-def solve_ivp_run(window_s: float, method: str, rtol: float, n_out: int):
-    """solve_ivp on ``rig_rhs``; returns housing accelerations (z, x) at ``n_out`` times, wall, CPU, nfev."""
-    from scipy.integrate import solve_ivp
-
-    from racewave.simulator.core import rig as kr
-
-    base, fpar, ipar, gpar, y0, scale = _ivp_setup(window_s)
-    nb = 5 * base.bearing.n_rollers + 2
-    dy = np.zeros_like(y0)
-
-    def fun(t, y):
-        kr.rig_rhs(t, y, fpar, ipar, gpar, dy)
-        return dy.copy()
-
-    fun(0.0, y0)
-    c0, w0 = time.process_time(), time.perf_counter()
-    sol = solve_ivp(fun, (0.0, window_s), y0, method=method, rtol=rtol, atol=rtol * scale, dense_output=True)
-    wall, cpu = time.perf_counter() - w0, time.process_time() - c0
-    ts = np.linspace(0.0, window_s, n_out)
-    ys = sol.sol(ts)
-    az = np.empty(n_out)
-    ax = np.empty(n_out)
-    for k, tk in enumerate(ts):
-        kr.rig_rhs(tk, ys[:, k], fpar, ipar, gpar, dy)
-        az[k] = dy[nb + kr.N_Q + kr.Q_ZH]
-        ax[k] = dy[nb + kr.N_Q + kr.Q_XH]
-    return az, ax, wall, cpu, int(sol.nfev), bool(sol.success)
-
-
 PURE = r"""
-import json, sys
-sys.path.insert(0, {here!r})
-from bearing_rig import solve_ivp_run
-az, ax, wall, cpu, nfev, ok = solve_ivp_run({window}, "RK45", {rtol}, 3)
+import json
+from racewave.simulator.models.rig.reference import solve_ivp_reference
+az, ax, wall, cpu, nfev, ok = solve_ivp_reference({window}, "RK45", {rtol}, 3)
 print(json.dumps({{"wall_s": wall, "cpu_s": cpu, "nfev": nfev}}))
 """
 
@@ -138,13 +86,14 @@ def versus_solve_ivp(window_s: float, pure_window_s: float) -> dict:
     """Our scheme and solve_ivp on the same RHS to the same accuracy; cost per simulated second and ratio."""
     from racewave.simulator.core import rig as kr
     from racewave.simulator.models.rig import integrate_rig
+    from racewave.simulator.models.rig.reference import reference_setup, solve_ivp_reference
 
-    base = _ivp_setup(window_s)[0]
+    base = reference_setup(window_s)[0]
     dt0 = base.macro_step_s
     n_out = int(round(window_s / dt0)) + 1
     ts = np.linspace(0.0, window_s, n_out)
     keep = ts > 0.1 * window_s  # skip the start-up
-    az_ref, ax_ref, ref_wall, _c, ref_nfev, _ok = solve_ivp_run(window_s, "DOP853", 1e-9, n_out)
+    az_ref, ax_ref, ref_wall, _c, ref_nfev, _ok = solve_ivp_reference(window_s, "DOP853", 1e-9, n_out)
 
     def err(az, ax):
         return max(abs(rms(az[keep]) / rms(az_ref[keep]) - 1), abs(rms(ax[keep]) / rms(ax_ref[keep]) - 1))
@@ -156,7 +105,7 @@ def versus_solve_ivp(window_s: float, pure_window_s: float) -> dict:
     e_ours = err(rec[:, kr.C_AZH], rec[:, kr.C_AXH])
     rows = []
     for rtol in (1e-4, 1e-5, 1e-6, 1e-7, 1e-8):
-        az, ax, wall, cpu, nfev, ok = solve_ivp_run(window_s, "RK45", rtol, n_out)
+        az, ax, wall, cpu, nfev, ok = solve_ivp_reference(window_s, "RK45", rtol, n_out)
         rows.append({"rtol": rtol, "wall_s": wall, "cpu_s": cpu, "nfev": nfev, "error": err(az, ax), "success": ok})
         if rows[-1]["error"] <= e_ours:
             break
@@ -166,8 +115,7 @@ def versus_solve_ivp(window_s: float, pure_window_s: float) -> dict:
            "matched": match, "ratio_wall": match["wall_s"] / ours_wall, "ratio_cpu": match["cpu_s"] / ours_cpu}
     # the same RHS without numba (what a plain scipy user would run), on a shorter window, per simulated second
     env = dict(os.environ, NUMBA_DISABLE_JIT="1")
-    here = os.path.dirname(os.path.abspath(__file__))
-    code = PURE.format(here=here, window=pure_window_s, rtol=match["rtol"])
+    code = PURE.format(window=pure_window_s, rtol=match["rtol"])
     res = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
     pure = json.loads(res.stdout.strip().splitlines()[-1])
     out["pure_python"] = {"window_s": pure_window_s, **pure,

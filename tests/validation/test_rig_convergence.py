@@ -4,7 +4,6 @@ import numpy as np
 import pytest
 
 from racewave.simulator.run import simulate
-from _paths import ROOT
 
 pytestmark = pytest.mark.slow
 
@@ -39,19 +38,14 @@ def test_semi_implicit_agrees_with_rk4_reference(opts):
 
 def test_rig_scheme_agrees_with_solve_ivp_on_the_same_rhs():
     """Zhai outer DOFs + RK4 bearing (macro-step coupling) vs DOP853 on ``rig_rhs`` (stiffness excitation off)."""
-    import sys
-    from pathlib import Path
-
-    sys.path.insert(0, str(ROOT / "benchmarks"))
-    from bearing_rig import _ivp_setup, solve_ivp_run
-
     from racewave.simulator.core import rig as kr
     from racewave.simulator.models.rig import integrate_rig
+    from racewave.simulator.models.rig.reference import reference_setup, solve_ivp_reference
 
     window = 0.01
-    base = _ivp_setup(window)[0]
+    base = reference_setup(window)[0]
     n = int(round(window / base.macro_step_s))
-    az_ref, ax_ref, *_ = solve_ivp_run(window, "DOP853", 1e-9, n + 1)
+    az_ref, ax_ref, *_ = solve_ivp_reference(window, "DOP853", 1e-9, n + 1)
     rec, _info = integrate_rig(base, n_steps=n)
     keep = slice(n // 10, None)
     for ours, ref in ((rec[:, kr.C_AZH], az_ref), (rec[:, kr.C_AXH], ax_ref)):

@@ -44,7 +44,7 @@ acceleration, DE force on the housing, cage and shaft speed, per-roller inner co
 One responsibility per module, the public names re-exported here: ``config`` (:class:`RigModel`, the
 edge-unit options :func:`rig_options`), ``channels`` (the output channel table), ``static`` (the static
 equilibrium, docs/model.md §5.4), ``simulate`` (the time loop :func:`integrate_rig`, :func:`simulate_rig` and
-the run's condition variables).
+the run's condition variables), ``reference`` (the whole rig by ``solve_ivp``, the check of the scheme).
 
 Step size (``benchmarks/bearing_rig.py --quick`` prints the convergence check and the real-time factors;
 figures in the README): the default macro step 2.5e-5 s (40 kHz; one semi-implicit sub-step at any load;

@@ -5,7 +5,8 @@ Prints (wall and CPU seconds; on a shared machine the CPU figures are the ones t
 1. ``racewave score`` of one 10 s record at 51.2 kHz, start-up included (a fresh process), and the
    import time of that process (``python -X importtime``);
 2. the fault page: ``racewave score --report`` minus ``racewave score`` of the same record;
-3. the peak memory (max RSS of the process) of scoring a 60 s record at 51.2 kHz;
+3. the peak memory (max RSS of the process) of scoring a 60 s record at 51.2 kHz, with a shaft line (the
+   stated speed is used as it is) and without one (the tacholess speed-ramp search runs);
 4. a batch of N records (default 1000 records of 2 s at 12 kHz, cut from the CWRU fixtures) on 2 local
    worker processes into a fresh SQLite store: records/s wall, CPU seconds per record, and the
    records/s that 2 cores give at that CPU cost;
@@ -22,7 +23,6 @@ import argparse
 import json
 import os
 import platform
-import resource
 import subprocess
 import sys
 import tempfile
@@ -57,26 +57,31 @@ def machine_reference():
 
 
 def run_child(argv):
-    """(wall s, CPU s of the child, max RSS of the child [MB], stdout) of one command in a fresh process."""
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    t0 = time.perf_counter()
-    out = subprocess.run(argv, capture_output=True, text=True)
-    wall = time.perf_counter() - t0
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    if out.returncode not in (0, 1):
-        raise SystemExit(f"{' '.join(map(str, argv))} failed: {out.stderr.strip()}")
-    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-    return wall, cpu, after.ru_maxrss / 1024.0, out
+    """(wall s, CPU s, max RSS [MB], completed process) of one command in a fresh process; the CPU time
+    and the peak memory are that child's own (``wait4``), not the largest of all children so far."""
+    with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
+        t0 = time.perf_counter()
+        proc = subprocess.Popen(argv, stdout=out, stderr=err)
+        _, status, usage = os.wait4(proc.pid, 0)
+        wall = time.perf_counter() - t0
+        proc.returncode = os.waitstatus_to_exitcode(status)
+        out.seek(0)
+        err.seek(0)
+        done = subprocess.CompletedProcess(argv, proc.returncode, out.read().decode(), err.read().decode())
+    if done.returncode not in (0, 1):
+        raise SystemExit(f"{' '.join(map(str, argv))} failed: {done.stderr.strip()}")
+    return wall, usage.ru_utime + usage.ru_stime, usage.ru_maxrss / 1024.0, done
 
 
-def synthetic_record(path, seconds, fs=51_200.0, rpm=1771.4):
-    """A traction-motor-like record: noise, a shaft line and outer-race impacts [g]."""
+def synthetic_record(path, seconds, fs=51_200.0, rpm=1771.4, shaft_line=True):
+    """A traction-motor-like record: noise, a shaft line (unless ``shaft_line`` is false) and outer-race
+    impacts [g]."""
     from racewave.diagnostics.io.npz import write_npz
 
     rng = np.random.default_rng(1)
     n = int(seconds * fs)
     t = np.arange(n) / fs
-    x = 0.05 * rng.standard_normal(n) + 0.02 * np.sin(2 * np.pi * rpm / 60 * t)
+    x = 0.05 * rng.standard_normal(n) + (0.02 * np.sin(2 * np.pi * rpm / 60 * t) if shaft_line else 0.0)
     bpfo = 7.0 * rpm / 60
     impacts = (np.floor(t * bpfo) != np.floor((t - 1 / fs) * bpfo)).astype(float)
     ring = np.exp(-np.arange(200) / 30.0) * np.sin(2 * np.pi * 3500 * np.arange(200) / fs)
@@ -127,6 +132,7 @@ def main(argv=None):
         tmp = Path(tmp)
         rec10 = synthetic_record(tmp / "rec10.npz", 10.0)
         rec60 = synthetic_record(tmp / "rec60.npz", 60.0)
+        ramp60 = synthetic_record(tmp / "ramp60.npz", 60.0, shaft_line=False)
         base = [str(RACEWAVE), "score", str(rec10), "--bearing", "hx-traction-motor-de"]
         run_child(base)  # warm the file cache
         w1, c1, m1, _ = min((run_child(base) for _ in range(3)), key=lambda r: r[1])
@@ -134,9 +140,11 @@ def main(argv=None):
         wr, cr, _, _ = min((run_child(base + ["--report", str(tmp / "r.html"), "--overwrite"]) for _ in range(3)),
                            key=lambda r: r[1])
         w60, c60, m60, _ = run_child([str(RACEWAVE), "score", str(rec60), "--bearing", "hx-traction-motor-de"])
+        _, cr60, mr60, _ = run_child([str(RACEWAVE), "score", str(ramp60), "--bearing", "hx-traction-motor-de"])
         out["single"] = {"score_10s_wall_s": w1, "score_10s_cpu_s": c1, "imports_s": imp,
                          "fault_page_extra_wall_s": wr - w1, "fault_page_extra_cpu_s": cr - c1,
-                         "score_60s_max_rss_mb": m60, "score_60s_cpu_s": c60}
+                         "score_60s_max_rss_mb": m60, "score_60s_cpu_s": c60,
+                         "score_60s_ramp_max_rss_mb": mr60, "score_60s_ramp_cpu_s": cr60}
         folder = tmp / "fleet"
         batch_folder(folder, args.n)
         store = tmp / "fleet.sqlite"
@@ -157,7 +165,9 @@ def main(argv=None):
     print(f"{'fault page, beyond the analysis (--report)':<58s}{s['fault_page_extra_wall_s']:>9.2f}s"
           f"{s['fault_page_extra_cpu_s']:>9.2f}s   <= 1 s")
     print(f"{'racewave score, 60 s record at 51.2 kHz: peak memory':<58s}{s['score_60s_max_rss_mb']:>8.0f}MB"
-          f"{'':>10s}   <= 250 MB")
+          f"{s['score_60s_cpu_s']:>9.2f}s   <= 250 MB")
+    print(f"{'  the same without a shaft line (speed-ramp search)':<58s}{s['score_60s_ramp_max_rss_mb']:>8.0f}MB"
+          f"{s['score_60s_ramp_cpu_s']:>9.2f}s   <= 250 MB")
     label = f"batch of {b['n']} records of 2 s at 12 kHz on {b['workers']} workers"
     print(f"{label:<58s}{b['wall_s']:>9.1f}s{b['cpu_s']:>9.1f}s")
     print(f"{'  records/s (wall) | records/s that 2 cores give at its CPU cost':<58s}{b['records_per_s_wall']:>10.2f}"

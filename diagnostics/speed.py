@@ -311,10 +311,13 @@ class RampFit:
         Level ``z`` must exceed: 1e-3 family-wise over the comb candidates and the slopes tried [-].
     n_slopes : int
         Slopes tried in the coarse stage (the Bonferroni count) [-].
-    speed_hz : ndarray
-        Shaft frequency at every sample [Hz].
-    angle : ndarray
-        Shaft angle at every sample [rad] (starts at 0).
+    n_samples : int
+        Samples of the record [-].
+    fs_hz : float
+        Sampling rate of the record [Hz].
+
+    The speed and the shaft angle at every sample (:attr:`speed_hz`, :attr:`angle`) are a record's worth
+    each; they are computed when asked for, not held.
     """
 
     shaft_hz: float
@@ -322,8 +325,37 @@ class RampFit:
     z: float
     z_critical: float
     n_slopes: int
-    speed_hz: np.ndarray
-    angle: np.ndarray
+    n_samples: int
+    fs_hz: float
+
+    @property
+    def speed_hz(self) -> np.ndarray:
+        """Shaft frequency at every sample, ``f̄·(1 + a·(t/T − ½))`` [Hz]."""
+        speed = np.arange(self.n_samples, dtype=np.float64)
+        speed /= self.n_samples - 1
+        speed -= 0.5
+        speed *= self.slope
+        speed += 1
+        speed *= self.shaft_hz
+        return speed
+
+    @property
+    def angle(self) -> np.ndarray:
+        """Shaft angle at every sample, the integral of :attr:`speed_hz` from the first sample [rad]
+        (starts at 0), computed in two arrays in place."""
+        n = self.n_samples
+        tau = np.arange(n, dtype=np.float64)
+        tau /= n - 1
+        tau -= 0.5
+        angle = tau * tau
+        angle -= 0.25
+        angle *= 0.5 * self.slope
+        tau += 0.5
+        tau += angle
+        angle = tau
+        del tau
+        angle *= 2 * np.pi * self.shaft_hz * ((n - 1) / self.fs_hz)
+        return angle
 
     @property
     def supported(self) -> bool:
@@ -331,12 +363,47 @@ class RampFit:
         return bool(self.z > self.z_critical)
 
 
-def _lowpass(spec, n, fs, f_top):
-    """The record (its rfft ``spec`` of ``n`` samples) low-passed at about ``f_top`` and decimated, with
-    its new rate [Hz]; ``f_top`` at most the Nyquist frequency."""
+#: most polyphase components of :func:`_low_band` (each is ``1/P`` of the record)
+_MAX_PHASES = 16
+
+
+def _band_bins(n, fs, f_top):
+    """Samples ``m`` of the record low-passed at about ``f_top`` [Hz] and decimated, and the spectrum bins
+    ``m//2 + 1`` that it keeps."""
     m = int(min(n, max(16, math.ceil(2.5 * f_top * n / fs))))
-    keep = m // 2 + 1
-    y = sfft.irfft(spec[:keep], n=m) * (m / n)
+    return m, m // 2 + 1
+
+
+def _low_band(a, keep):
+    """The first ``keep`` bins of ``rfft(a − mean(a))`` (``a`` 1-D of ``n`` samples), bin 0 set to 0.
+
+    Without the whole record's spectrum: for a divisor ``P`` of ``n`` (at most :data:`_MAX_PHASES`, with
+    ``n/P`` long enough for ``keep`` bins), ``X[k] = Σ_p e^{−2πikp/n}·X_p[k]`` where ``X_p`` is the
+    ``n/P``-point DFT of the polyphase component ``a[p::P]``; only one component and its spectrum are held
+    at a time. Where ``n`` has no such divisor the whole spectrum is computed and cut.
+    """
+    n = a.size
+    phases = next((p for p in range(_MAX_PHASES, 1, -1) if n % p == 0 and (n // p) // 2 + 1 >= keep), 1)
+    if phases == 1:
+        band = sfft.rfft(a)[:keep].copy()
+    else:
+        k = np.arange(keep, dtype=np.float64)
+        band = np.zeros(keep, dtype=np.complex128)
+        for p in range(phases):
+            comp = sfft.rfft(a[p::phases])[:keep]
+            if p:
+                comp *= np.exp((-2j * np.pi * p / n) * k)
+            band += comp
+            del comp
+    band[0] = 0.0  # the mean removed
+    return band
+
+
+def _lowpass(band, n, fs, f_top):
+    """The record (the head ``band`` of its rfft, ``n`` samples) low-passed at about ``f_top`` and
+    decimated, with its new rate [Hz]; ``f_top`` at most the Nyquist frequency."""
+    m, keep = _band_bins(n, fs, f_top)
+    y = sfft.irfft(band[:keep], n=m) * (m / n)
     return y, fs * m / n
 
 
@@ -386,10 +453,11 @@ def estimate_speed_ramp(x, fs, nominal_hz, *, spread=0.15, search=DEFAULT_SEARCH
     n_rev = nominal * (n - 1) / fs
     if n_rev < 10:
         raise InputError(f"the record covers only {n_rev:.3g} shaft revolutions; a speed ramp needs 10")
-    spec = sfft.rfft(a - a.mean())
     top = (1 + spread) * (1 + search) * nominal
     k_coarse = int(np.clip(round(_RAMP_LINES / n_rev), 5, _RAMP_FINE_HARMONICS))
-    y_c, fs_c = _lowpass(spec, n, fs, min(0.5 * fs, (k_coarse + 2) * top))
+    f_tops = [min(0.5 * fs, (k + 2) * top) for k in (k_coarse, _RAMP_FINE_HARMONICS)]
+    band = _low_band(a, max(_band_bins(n, fs, f)[1] for f in f_tops))  # the shaft band, not the whole spectrum
+    y_c, fs_c = _lowpass(band, n, fs, f_tops[0])
     step = 4.0 / (k_coarse * n_rev)
     slopes = np.arange(-2 * spread, 2 * spread + 0.5 * step, step)
     coarse = [(_ramp_comb(y_c, fs_c, nominal, s, k_coarse, search).z, s) for s in slopes]
@@ -397,7 +465,7 @@ def estimate_speed_ramp(x, fs, nominal_hz, *, spread=0.15, search=DEFAULT_SEARCH
     k, best = k_coarse, None
     while k < _RAMP_FINE_HARMONICS:  # doubling the harmonics halves the step, within 4 steps of the last best
         k_next = min(2 * k, _RAMP_FINE_HARMONICS)
-        y_f, fs_f = _lowpass(spec, n, fs, min(0.5 * fs, (k_next + 2) * top))
+        y_f, fs_f = _lowpass(band, n, fs, min(0.5 * fs, (k_next + 2) * top))
         fine_step = 4.0 / (k_next * n_rev)
         best = None
         for s in s_c + np.arange(-4 * step, 4 * step + 0.5 * fine_step, fine_step):
@@ -410,24 +478,8 @@ def estimate_speed_ramp(x, fs, nominal_hz, *, spread=0.15, search=DEFAULT_SEARCH
     fit, slope = best
     p_each = NormalDist().cdf(-fit.z_critical) / slopes.size
     z_crit = float(-NormalDist().inv_cdf(p_each))
-    mean_hz = fit.shaft_hz
-    del spec, y_c  # a record's worth: the angle and speed below are computed in three arrays, in place
-    tau = np.arange(n, dtype=np.float64)
-    tau /= n - 1
-    tau -= 0.5
-    speed = tau * slope
-    speed += 1
-    speed *= mean_hz
-    angle = tau * tau
-    angle -= 0.25
-    angle *= 0.5 * slope
-    tau += 0.5
-    tau += angle
-    angle = tau
-    del tau
-    angle *= 2 * np.pi * mean_hz * ((n - 1) / fs)
-    return RampFit(shaft_hz=float(mean_hz), slope=slope, z=float(fit.z), z_critical=z_crit, n_slopes=int(slopes.size),
-                   speed_hz=speed, angle=angle)
+    return RampFit(shaft_hz=float(fit.shaft_hz), slope=slope, z=float(fit.z), z_critical=z_crit,
+                   n_slopes=int(slopes.size), n_samples=int(n), fs_hz=float(fs))
 
 
 def resolve_speed(f, amp, *, given_hz=None, record_hz=None, estimate_hz=None, search=DEFAULT_SEARCH,

@@ -53,36 +53,51 @@ SPIKE_RATIO = 1e6
 DENORMAL_LIMIT = float(np.finfo(np.float32).tiny)
 
 
+_CHUNK = 1 << 16
+
+
+def _first_and_count(x: np.ndarray, test) -> tuple[int, int]:
+    """(index of the first sample where ``test(|x|)`` holds, how many do) of a 1-D array, computed in
+    pieces of ``_CHUNK`` samples (no record-sized temporaries); ``(-1, 0)`` when none does."""
+    first, count = -1, 0
+    for s in range(0, x.size, _CHUNK):
+        hit = test(np.abs(x[s:s + _CHUNK]))
+        k = int(np.count_nonzero(hit))
+        if k and first < 0:
+            first = s + int(np.argmax(hit))
+        count += k
+    return first, count
+
+
 def _magnitude_findings(x: np.ndarray, name: str) -> list:
     """Overflow-prone magnitudes, spikes far above the median level and denormal garbage in one
-    finite 1-D channel; each message names the channel and the first offending sample."""
+    finite 1-D channel; each message names the channel and the first offending sample. One copy of the
+    channel (its magnitudes, for the median) is made and freed before the spike and denormal scans."""
     out = []
-    a = np.abs(x)
-    big = a >= OVERFLOW_LIMIT
-    if big.any():
-        i = int(np.argmax(big))
+    i, n_big = _first_and_count(x, lambda a: a >= OVERFLOW_LIMIT)
+    if n_big:
         out.append(Finding("error", "overflow",
-                           f"channel {name!r}: {int(np.count_nonzero(big))} samples of magnitude >= "
+                           f"channel {name!r}: {n_big} samples of magnitude >= "
                            f"{OVERFLOW_LIMIT:.0e} (first at sample {i}: {x[i]:.6g}); no accelerometer gives "
                            f"that: a damaged file or the wrong data type", name))
         return out
-    level = float(np.median(a))
+    a = np.abs(x)
+    level = float(np.median(a, overwrite_input=True))  # partitions the copy in place: the same median
     if level == 0.0:
-        level = float(np.percentile(a, 90))
+        level = float(np.percentile(a, 90, overwrite_input=True))
+    del a
     if level > 0.0:
-        spike = a >= SPIKE_RATIO * level
-        if spike.any():
-            i = int(np.argmax(spike))
+        i, n_spike = _first_and_count(x, lambda a: a >= SPIKE_RATIO * level)
+        if n_spike:
             out.append(Finding("error", "spike",
-                               f"channel {name!r}: {int(np.count_nonzero(spike))} samples >= {SPIKE_RATIO:.0e} times "
+                               f"channel {name!r}: {n_spike} samples >= {SPIKE_RATIO:.0e} times "
                                f"the channel's median level {level:.3g} (first at sample {i}: {x[i]:.6g}); "
                                f"a damaged file?", name))
     if level >= 1e6 * DENORMAL_LIMIT:
-        tiny = (a > 0.0) & (a < DENORMAL_LIMIT)
-        if tiny.any():
-            i = int(np.argmax(tiny))
+        i, n_tiny = _first_and_count(x, lambda a: (a > 0.0) & (a < DENORMAL_LIMIT))
+        if n_tiny:
             out.append(Finding("error", "denormal",
-                               f"channel {name!r}: {int(np.count_nonzero(tiny))} non-zero samples below "
+                               f"channel {name!r}: {n_tiny} non-zero samples below "
                                f"{DENORMAL_LIMIT:.2g} in magnitude (first at sample {i}: {x[i]:.3g}) in a signal "
                                f"of level {level:.3g}: garbage bits, a damaged file?", name))
     return out
@@ -194,12 +209,11 @@ def check_record(record, *, min_duration_s=None, full_scale=None, max_corr_sampl
     constant = []
     for i, name in enumerate(names):
         x = data[i]
-        bad = ~np.isfinite(x)
-        n_bad = int(np.count_nonzero(bad))
+        first, n_bad = _first_and_count(x, lambda a: ~np.isfinite(a))
         if n_bad:
             findings.append(Finding("error", "nonfinite",
                                     f"channel {name!r}: {n_bad} of {x.size} samples are NaN or inf "
-                                    f"(first at sample {int(np.argmax(bad))})", name))
+                                    f"(first at sample {first})", name))
             continue
         if x.size == 0:
             continue
@@ -208,7 +222,8 @@ def check_record(record, *, min_duration_s=None, full_scale=None, max_corr_sampl
         if magnitude:
             continue
         finite_rows.append(i)
-        if float(np.ptp(x)) <= 1e-12 * max(1.0, float(np.max(np.abs(x)))):
+        hi, lo = float(np.max(x)), float(np.min(x))  # |x|.max() without a copy of the channel
+        if hi - lo <= 1e-12 * max(1.0, abs(hi), abs(lo)):
             constant.append(name)
             continue
         if x.size >= 1000:

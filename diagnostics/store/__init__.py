@@ -6,8 +6,8 @@ and safe (:mod:`racewave.diagnostics.batch` fills it, the trend and fleet report
 Where
 -----
 ``open_store("results.sqlite")`` (a path: the embedded default, one SQLite file) or
-``open_store("postgresql+psycopg://user@host/fleet")`` (any SQLAlchemy URL; the driver is the user's
-to install). The table is created on first use.
+``open_store("postgresql+psycopg://user@host/fleet")`` (any SQLAlchemy URL; the PostgreSQL driver is the
+``postgresql`` extra: ``pip install 'racewave[postgresql]'``). The table is created on first use.
 
 What a row holds (table ``scores``)
 -----------------------------------
@@ -35,7 +35,8 @@ Guarantees
   so a batch resumed after a kill, or two scorers on one store, never duplicate a row.
 * **Incremental**: :meth:`ResultStore.existing_keys` tells the batch which files are already scored
   with the same code and settings; those are skipped.
-* **Two writers**: SQLite serialises writers (busy timeout 60 s); PostgreSQL does it natively.
+* **Two writers**: SQLite serialises writers (busy timeout 60 s); PostgreSQL does it natively. Two
+  scorers that create the table of a new store at the same moment both go on with the one created.
 """
 from __future__ import annotations
 
@@ -123,6 +124,10 @@ class ResultStore:
         if dialect in ("sqlite", "postgresql"):
             mod = __import__(f"sqlalchemy.dialects.{dialect}", fromlist=["insert"])
             stmt = mod.insert(self.table).values(**values).on_conflict_do_nothing(index_elements=list(KEY_COLUMNS))
+            if self.engine.dialect.insert_returning:  # PostgreSQL, SQLite >= 3.35: the new row's id, or none
+                # (psycopg reports no row count for this statement: -1 whether a row was written or not)
+                with self.engine.begin() as conn:
+                    return conn.execute(stmt.returning(self.table.c.id)).first() is not None
             with self.engine.begin() as conn:
                 return conn.execute(stmt).rowcount == 1
         try:  # any other database: a plain insert, the unique constraint refuses a duplicate
@@ -242,6 +247,16 @@ def _sqlite_pragmas(dbapi_conn, _record):
     cur.close()
 
 
+def _has_table(engine) -> bool:
+    """Whether the store's table exists (``False`` when the database cannot even be inspected)."""
+    import sqlalchemy as sa
+
+    try:
+        return bool(sa.inspect(engine).has_table(_TABLE_NAME))
+    except sa.exc.SQLAlchemyError:
+        return False
+
+
 def open_store(location) -> ResultStore:
     """Open (and create on first use) the results store at ``location`` (a path or SQLAlchemy URL)."""
     try:
@@ -261,12 +276,14 @@ def open_store(location) -> ResultStore:
     md, table = _metadata()
     try:
         md.create_all(engine, checkfirst=True)
-    except sa.exc.OperationalError as exc:
-        msg = " ".join(str(exc.orig if getattr(exc, "orig", None) else exc).split())
-        if "already exists" not in msg:  # two scorers creating the table at once: the other one won
-            raise InputError(f"--store {location}: cannot open the database ({msg})") from None
-    except sa.exc.DatabaseError as exc:
-        raise InputError(f"--store {location}: not a results database ({' '.join(str(exc.orig).split())})") from None
+    except sa.exc.DBAPIError as exc:
+        # two scorers creating the table at the same moment: the other one won (SQLite says "already
+        # exists"; PostgreSQL "relation already exists" or a unique violation in its catalogue); anything
+        # else leaves no table behind and is the database's own problem
+        if not _has_table(engine):
+            msg = " ".join(str(exc.orig if getattr(exc, "orig", None) else exc).split())
+            what = "cannot open the database" if isinstance(exc, sa.exc.OperationalError) else "not a results database"
+            raise InputError(f"--store {location}: {what} ({msg})") from None
     return ResultStore(url, engine, table)
 
 

@@ -1,5 +1,11 @@
 """The results store and batch scoring: one row per record, exactly once, through kills, concurrent
-scorers and a Dask cluster; incremental re-scoring; failures stored with their reason."""
+scorers and a Dask cluster; incremental re-scoring; failures stored with their reason.
+
+The store tests run on the embedded SQLite store and, when ``RACEWAVE_TEST_POSTGRES_URL`` names a
+PostgreSQL server (a SQLAlchemy URL such as ``postgresql+psycopg://user@127.0.0.1:5432/postgres`` of a
+role that may create databases; the driver is the ``postgresql`` extra), on PostgreSQL too: each test
+gets a database of its own, dropped afterwards. Without the variable the PostgreSQL cases skip.
+"""
 from __future__ import annotations
 
 import os
@@ -8,6 +14,7 @@ import sqlite3
 import subprocess
 import sys
 import time
+import uuid
 from pathlib import Path
 
 import numpy as np
@@ -23,6 +30,31 @@ from _paths import DATA
 
 RACEWAVE = Path(sys.executable).with_name("racewave")
 SETTINGS = BatchSettings(bearing="skf-6205")
+POSTGRES_URL = os.environ.get("RACEWAVE_TEST_POSTGRES_URL", "").strip()
+
+
+@pytest.fixture(params=["sqlite", "postgresql"])
+def store_at(request, tmp_path):
+    """Where a test's store lives: a SQLite file path, or the URL of a fresh PostgreSQL database."""
+    if request.param == "sqlite":
+        yield str(tmp_path / "s.sqlite")
+        return
+    if not POSTGRES_URL:
+        pytest.skip("no PostgreSQL server given (set RACEWAVE_TEST_POSTGRES_URL)")
+    pytest.importorskip("psycopg")
+    import sqlalchemy as sa
+
+    admin_url = sa.engine.make_url(POSTGRES_URL)
+    name = f"racewave_test_{uuid.uuid4().hex[:12]}"
+    admin = sa.create_engine(admin_url, isolation_level="AUTOCOMMIT")
+    try:
+        with admin.connect() as conn:
+            conn.execute(sa.text(f'CREATE DATABASE "{name}"'))
+        yield admin_url.set(database=name).render_as_string(hide_password=False)
+    finally:
+        with admin.connect() as conn:
+            conn.execute(sa.text(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)'))
+        admin.dispose()
 
 
 def make_records(folder: Path, n: int, *, asset="loco-7", point="tm1-de", seconds=1.0) -> list:
@@ -40,24 +72,40 @@ def make_records(folder: Path, n: int, *, asset="loco-7", point="tm1-de", second
     return paths
 
 
+def _engine(db):
+    import sqlalchemy as sa
+
+    return sa.create_engine(db if "://" in str(db) else f"sqlite:///{db}")
+
+
 def _rows(db):
-    con = sqlite3.connect(db)
+    import sqlalchemy as sa
+
+    engine = _engine(db)
     try:
-        cols = [c[1] for c in con.execute("PRAGMA table_info(scores)")]
-        return [dict(zip(cols, r)) for r in con.execute("SELECT * FROM scores ORDER BY source")]
+        with engine.connect() as conn:
+            return [dict(r._mapping) for r in conn.execute(sa.text("SELECT * FROM scores ORDER BY source"))]
     finally:
-        con.close()
+        engine.dispose()
 
 
 def _check_integrity(db):
-    con = sqlite3.connect(db)
+    import sqlalchemy as sa
+
+    if "://" not in str(db):
+        con = sqlite3.connect(db)
+        try:
+            assert con.execute("PRAGMA integrity_check").fetchone()[0] == "ok"
+        finally:
+            con.close()
+    engine = _engine(db)
     try:
-        assert con.execute("PRAGMA integrity_check").fetchone()[0] == "ok"
-        dup = con.execute(f"SELECT COUNT(*) FROM (SELECT {', '.join(KEY_COLUMNS)}, COUNT(*) c FROM scores "
-                          f"GROUP BY {', '.join(KEY_COLUMNS)} HAVING c > 1)").fetchone()[0]
+        with engine.connect() as conn:
+            dup = conn.execute(sa.text(f"SELECT COUNT(*) FROM (SELECT {', '.join(KEY_COLUMNS)}, COUNT(*) AS c FROM "
+                                       f"scores GROUP BY {', '.join(KEY_COLUMNS)} HAVING COUNT(*) > 1) AS d")).scalar_one()
         assert dup == 0
     finally:
-        con.close()
+        engine.dispose()
     for r in _rows(db):  # never a half row: an ok row has its verdict and indicators, a failed one its reason
         if r["status"] == "ok":
             assert r["location"] and r["severity"] and r["rms"] is not None and r["rms_si"] is not None, r
@@ -66,14 +114,14 @@ def _check_integrity(db):
             assert r["status"] == "failed" and r["failure_reason"], r
 
 
-def test_rows_keys_and_incremental_rescoring(tmp_path):
+def test_rows_keys_and_incremental_rescoring(tmp_path, store_at):
     paths = make_records(tmp_path / "fleet", 4)
     (tmp_path / "fleet" / "loco-7" / "tm1-de" / "notes.txt").write_text("oil changed, see paper log\n")
     items, foreign = collect_items([tmp_path / "fleet"])
     assert {(i.asset, i.point) for i in items} == {("loco-7", "tm1-de")}
-    with open_store(tmp_path / "s.sqlite") as store:
+    with open_store(store_at) as store:
         first = score_batch(items, store, SETTINGS)
-        assert (first.n_scored, first.n_failed, first.n_already) == (4, 1, 0)
+        assert (first.n_scored, first.n_failed, first.n_already, first.n_duplicates) == (4, 1, 0, 0)
         again = score_batch(items, store, SETTINGS)
         assert (again.n_scored, again.n_failed, again.n_already, again.n_failed_before) == (0, 0, 4, 1)
         other = score_batch(items, store, BatchSettings(bearing="skf-6205", shaft_hz=1796.0 / 60))  # new settings
@@ -81,7 +129,9 @@ def test_rows_keys_and_incremental_rescoring(tmp_path):
         assert store.count() == 10  # 5 files x 2 settings, nothing twice
         latest = store.rows()
         assert len(latest) == 5  # the newest scoring of each recording
-    rows = _rows(tmp_path / "s.sqlite")
+        again_row = {k: v for k, v in latest[0].items() if k != "id"}
+        assert store.insert(again_row) is False and store.count() == 10  # a duplicate key writes nothing
+    rows = _rows(store_at)
     ok = [r for r in rows if r["status"] == "ok"]
     assert {r["recorded_at"] for r in ok} == {f"2024-01-0{i}" for i in range(1, 5)}
     assert all(r["units"] == "g" and r["si_units"] == "m/s^2" for r in ok)
@@ -93,15 +143,15 @@ def test_rows_keys_and_incremental_rescoring(tmp_path):
     assert all(abs(r["shaft_hz"] / r["shaft_hz_given"] - 1) < 0.02 for r in given)
     bad = [r for r in rows if r["status"] == "failed"]
     assert len(bad) == 2 and all("notes.txt" in r["failure_reason"] for r in bad)
-    _check_integrity(tmp_path / "s.sqlite")
+    _check_integrity(store_at)
     assert len(paths) == 4
 
 
-def test_cli_batch_exit_code_and_listing(tmp_path, capsys):
+def test_cli_batch_exit_code_and_listing(tmp_path, capsys, store_at):
     make_records(tmp_path / "fleet", 2)
     bad = tmp_path / "fleet" / "loco-7" / "tm1-de" / "rec_20240301.npz"
     bad.write_bytes((DATA / "cwru_130_outer_007.npz").read_bytes()[:5000])
-    db = tmp_path / "s.sqlite"
+    db = store_at
     assert main(["score", str(tmp_path / "fleet"), "--bearing", "skf-6205", "--store", str(db)]) == 1
     out = capsys.readouterr().out
     assert "3 records: 2 scored" in out and "1 failed" in out
@@ -112,26 +162,31 @@ def test_cli_batch_exit_code_and_listing(tmp_path, capsys):
 
 
 def _wait_for_rows(db, n, proc, timeout=240):
+    import sqlalchemy as sa
+
+    url = db if "://" in str(db) else f"sqlite:///file:{db}?mode=ro&uri=true"
+    engine = sa.create_engine(url, poolclass=sa.pool.NullPool)
     t0 = time.time()
-    while time.time() - t0 < timeout:
-        if proc.poll() is not None:
-            return
-        try:
-            con = sqlite3.connect(f"file:{db}?mode=ro", uri=True, timeout=5)
-            k = con.execute("SELECT COUNT(*) FROM scores").fetchone()[0]
-            con.close()
-            if k >= n:
+    try:
+        while time.time() - t0 < timeout:
+            if proc.poll() is not None:
                 return
-        except sqlite3.Error:
-            pass
-        time.sleep(0.05)
+            try:
+                with engine.connect() as conn:
+                    if conn.execute(sa.text("SELECT COUNT(*) FROM scores")).scalar_one() >= n:
+                        return
+            except sa.exc.SQLAlchemyError:  # not created yet, or locked for a moment
+                pass
+            time.sleep(0.05)
+    finally:
+        engine.dispose()
 
 
 @pytest.mark.skipif(not RACEWAVE.exists(), reason="console script not installed beside this interpreter")
-def test_kill_9_during_a_batch_loses_nothing_and_scores_each_record_once(tmp_path):
+def test_kill_9_during_a_batch_loses_nothing_and_scores_each_record_once(tmp_path, store_at):
     n = 24
     make_records(tmp_path / "fleet", n)
-    db = tmp_path / "s.sqlite"
+    db = store_at
     argv = [str(RACEWAVE), "score", str(tmp_path / "fleet"), "--bearing", "skf-6205", "--store", str(db)]
     proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     _wait_for_rows(db, 5, proc)
@@ -152,10 +207,10 @@ def test_kill_9_during_a_batch_loses_nothing_and_scores_each_record_once(tmp_pat
 
 
 @pytest.mark.skipif(not RACEWAVE.exists(), reason="console script not installed beside this interpreter")
-def test_two_scorers_on_one_store(tmp_path):
+def test_two_scorers_on_one_store(tmp_path, store_at):
     n = 12
     make_records(tmp_path / "fleet", n)
-    db = tmp_path / "s.sqlite"
+    db = store_at
     argv = [str(RACEWAVE), "score", str(tmp_path / "fleet"), "--bearing", "skf-6205", "--store", str(db)]
     procs = [subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for _ in range(2)]
     outs = [p.communicate(timeout=600) for p in procs]
@@ -235,3 +290,40 @@ def test_code_version_covers_every_module_a_score_runs(tmp_path):
     for rel in ("diagnosis/rules.py", "speed.py", "routes.py", "envelope/chain.py"):
         assert root / rel in hashed, rel
     assert not any(p.relative_to(root).parts[0] in presentation for p in hashed)
+
+
+def _open_after(barrier, location, queue):
+    barrier.wait()
+    try:
+        open_store(location).close()
+        queue.put("ok")
+    except BaseException as exc:  # noqa: BLE001 - reported to the parent
+        queue.put(f"{type(exc).__name__}: {exc}")
+
+
+def test_two_scorers_creating_a_new_store_at_the_same_moment_both_go_on(tmp_path, store_at):
+    """Both create the table of an empty store at once; the loser's catalogue error (PostgreSQL: 'relation
+    already exists' or a unique violation on pg_type, 9 of 20 rounds before) is not a failure."""
+    import multiprocessing as mp
+    import sqlalchemy as sa
+
+    ctx = mp.get_context("fork")
+    errors = []
+    for i in range(10):
+        location = store_at if "://" in store_at else str(tmp_path / f"new{i}.sqlite")
+        barrier, queue = ctx.Barrier(2), ctx.Queue()
+        procs = [ctx.Process(target=_open_after, args=(barrier, location, queue)) for _ in range(2)]
+        for p in procs:
+            p.start()
+        for p in procs:
+            p.join(timeout=120)
+        errors += [m for m in (queue.get(timeout=5), queue.get(timeout=5)) if m != "ok"]
+        engine = _engine(location)
+        try:
+            assert sa.inspect(engine).has_table("scores")
+            if "://" in location:  # the next round starts from an empty database again
+                with engine.begin() as conn:
+                    conn.execute(sa.text("DROP TABLE scores"))
+        finally:
+            engine.dispose()
+    assert errors == []

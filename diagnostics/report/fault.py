@@ -193,16 +193,12 @@ def build_fault_view(result, record=None, *, n_harmonics=5) -> dict:
         Harmonics per characteristic line in the markers [-].
     """
     result = as_score_result(result)
-    fs = result.fs_hz
     source = result.record or (record.source if record is not None else "") or "—"
     channel = result.channel
     units = result.indicators.units or (record.units if record is not None else "")
-    shaft_hz = result.shaft_hz
-    bearing = result.bearing
-    bearing_name = bearing.name
+    bearing_name = result.bearing.name
     gear_teeth = result.gear_teeth or TRACTION_MOTOR_PINIONS.get(bearing_name)
     traction_motor = bearing_name in TRACTION_MOTOR_PINIONS
-    indicator_rows = _indicator_rows(result.indicators)
     zone = result.severity.iso_zone
     verdict = verdict_view(result)
     harmonic_rows = _harmonic_rows(result.harmonics)
@@ -216,102 +212,116 @@ def build_fault_view(result, record=None, *, n_harmonics=5) -> dict:
         for w in record.warnings or []:
             if str(w) not in warnings:
                 warnings.append(str(w))
+    meta = record.metadata if record is not None else {}
+    plots = _signal_plots(result, _channel_signal(record, channel), units, verdict["location"],
+                          gear_teeth=gear_teeth, traction_motor=traction_motor, n_harmonics=n_harmonics)
+    if harmonic_rows:
+        thr = [r["threshold_db"] for r in harmonic_rows if r["threshold_db"] is not None]
+        plots["harmonics"] = HarmonicChart(harmonic_rows, title="Harmonic indicators",
+                                           threshold_db=float(np.median(thr)) if thr else None)
+    return {
+        "title": f"{Path(source).name or source}" + (f" · {channel}" if channel else ""),
+        "identity": _identity_rows(result, source, units),
+        "metadata": [(str(k), _short(v)) for k, v in (meta or {}).items()],
+        "verdict": verdict,
+        "zone": zone,
+        "zone_text": ISO_ZONES.get(zone) if zone else None,
+        "zone_standard": result.severity.iso_note,
+        "warnings": warnings,
+        "indicators": _indicator_rows(result.indicators),
+        "frequencies": _frequency_rows(result.frequencies, gear_teeth, traction_motor),
+        "evidence": evidence,
+        "harmonics": harmonic_rows,
+        "classifier": _classifier(result.classifier),
+        "traction_motor": traction_motor,
+        "_plots": plots,
+    }
 
-    n = result.n_samples
-    duration = result.duration_s
-    speed = result.speed
-    identity = [
+
+def _identity_rows(result, source, units) -> list:
+    """(label, text) rows of the record's identity: file, channel, rate, duration, unit, speed, bearing."""
+    fs, shaft_hz = result.fs_hz, result.shaft_hz
+    return [
         ("File", str(source)),
-        ("Channel", channel or "—"),
+        ("Channel", result.channel or "—"),
         ("Sampling rate", f"{_render.format_number(fs, 6)} Hz"),
-        ("Duration", f"{_render.format_number(duration, 4)} s ({n:,} samples)"),
+        ("Duration", f"{_render.format_number(result.duration_s, 4)} s ({result.n_samples:,} samples)"),
         ("Unit", str(units).replace("^2", "²") if units else "—"),
         ("Shaft speed", f"{_render.format_number(shaft_hz, 5)} Hz = {_render.format_number(shaft_hz * 60, 5)} rpm"
-                        f" ({speed.description})"),
-        ("Bearing", bearing_name),
+                        f" ({result.speed.description})"),
+        ("Bearing", result.bearing.name),
         ("racewave", __version__),
     ]
-    meta = record.metadata if record is not None else {}
-    metadata_rows = [(str(k), _short(v)) for k, v in (meta or {}).items()]
 
-    fr = result.frequencies
+
+def _frequency_rows(fr, gear_teeth, traction_motor) -> list:
+    """The characteristic frequencies [Hz] and orders [-] of the bearing (and the gear mesh)."""
     names = [("Shaft", "f_s", fr.shaft_hz), ("Cage (FTF)", "f_c", fr.ftf_hz),
              ("Outer race (BPFO" + (" = RPFO)" if traction_motor else ")"), "", fr.bpfo_hz),
              ("Inner race (BPFI" + (" = WPF)" if traction_motor else ")"), "", fr.bpfi_hz),
              ("Element spin (BSF)", "", fr.bsf_hz), ("Element defect (2×BSF)", "", fr.two_bsf_hz)]
     if gear_teeth:
         names.append((f"Gear mesh (GMF, {gear_teeth} teeth)", "", gear_teeth * fr.shaft_hz))
-    freq_rows = [{"name": a, "symbol": s, "hz": float(v), "order": float(v / fr.shaft_hz)} for a, s, v in names]
+    return [{"name": a, "symbol": s, "hz": float(v), "order": float(v / fr.shaft_hz)} for a, s, v in names]
 
+
+def _signal_plots(result, x, units, location, *, gear_teeth, traction_motor, n_harmonics) -> dict:
+    """The waveform, the two amplitude spectra, the squared envelope spectrum and the kurtogram of the
+    channel signal ``x`` (none without it)."""
+    fs, shaft_hz, bearing = result.fs_hz, result.shaft_hz, result.bearing
     plots = {}
-    x = _channel_signal(record, channel)
-    if x is not None and fs:
-        quantity = "velocity" if str(units).replace(" ", "") in ("mm/s", "m/s", "in/s") else "acceleration"
-        plots["waveform"] = WaveformPlot.from_signal(x, fs, units or "-", title="Waveform (min/max per pixel)",
-                                                     quantity=quantity)
-        ses_name = _ses_choice(result.diagnosis)
-        route = next((r for r in result.envelope.routes if r.name == ses_name), None)
-        band = tuple(route.band_hz) if route is not None else _band_from(result, fs)
-        if result.spectra is None and ses_name != "band_search":
-            ses_name, route = "band_search", None  # recomputed from the record: the band search's SES
-            band = _band_from(result, fs)
-        (f, amp), (fe, ses), kurtogram = _spectra(x, fs, band, result.spectra, ses_name, bearing=bearing,
-                                                  shaft_hz=shaft_hz, gear_teeth=result.gear_teeth)
-        emphasise = {"inner_race": {"BPFI"}, "outer_race": {"BPFO"},
-                     "rolling_element": {"BSF", "2xBSF"}}.get(verdict["location"], set())
-        fault_top = n_harmonics * max(fr.bpfi_hz, fr.two_bsf_hz) * 1.08
-        full_markers = []
-        if gear_teeth:
-            full_markers = [m for m in _markers(bearing, shaft_hz, n_harmonics=n_harmonics,
-                                                gear_teeth=gear_teeth, emphasise={"GMF"},
-                                                traction_motor=traction_motor, f_max=fs / 2)
-                            if m.family == "GMF"]
-        if traction_motor:
-            # P §3.1–3.2: WPF/RPFO harmonics 8–12 in the high band
-            line = "BPFI" if verdict["location"] != "outer_race" else "BPFO"
-            base = fr.bpfi_hz if line == "BPFI" else fr.bpfo_hz
-            name = "WPF" if line == "BPFI" else "RPFO"
-            full_markers += [Marker(k * base, f"{k}×{name}", line, k in (1, 8, 10, 12))
-                             for k in range(1, 13) if k * base < fs / 2]
-        low_markers = _markers(bearing, shaft_hz, n_harmonics=n_harmonics, gear_teeth=None,
-                               emphasise=emphasise, traction_motor=traction_motor, f_max=fault_top)
-        plots["spectrum"] = SpectrumPlot.from_spectrum(
-            f, amp, f"amplitude [{units}]", title="Amplitude spectrum, full band", markers=full_markers)
-        plots["spectrum_low"] = SpectrumPlot.from_spectrum(
-            f, amp, f"amplitude [{units}]", title=f"Amplitude spectrum, 0–{fault_top:.0f} Hz",
-            markers=low_markers, f_max_hz=min(fault_top, fs / 2))
-        band_text = f"band {band[0]:.0f}–{band[1]:.0f} Hz" if band else "whole band"
-        what = route.description if route is not None else "band search (prewhitened signal, constrained kurtogram)"
-        plots["ses"] = SpectrumPlot.from_spectrum(
-            fe, ses, "squared envelope [-]",
-            title=f"Squared envelope spectrum: {what} ({band_text})",
-            markers=low_markers, f_max_hz=min(fault_top, fe[-1]), log_y=False,
-            f_min_hz=min(2.0, 0.1 * shaft_hz) if shaft_hz else 2.0)
-        if kurtogram is not None and getattr(kurtogram, "kurtosis", None) is not None:
-            plots["kurtogram"] = KurtogramPlot.from_kurtogram(kurtogram)
-    if harmonic_rows:
-        thr = [r["threshold_db"] for r in harmonic_rows if r["threshold_db"] is not None]
-        plots["harmonics"] = HarmonicChart(harmonic_rows, title="Harmonic indicators",
-                                           threshold_db=float(np.median(thr)) if thr else None)
+    if x is None or not fs:
+        return plots
+    quantity = "velocity" if str(units).replace(" ", "") in ("mm/s", "m/s", "in/s") else "acceleration"
+    plots["waveform"] = WaveformPlot.from_signal(x, fs, units or "-", title="Waveform (min/max per pixel)",
+                                                 quantity=quantity)
+    ses_name = _ses_choice(result.diagnosis)
+    route = next((r for r in result.envelope.routes if r.name == ses_name), None)
+    band = tuple(route.band_hz) if route is not None else _band_from(result, fs)
+    if result.spectra is None and ses_name != "band_search":
+        ses_name, route = "band_search", None  # recomputed from the record: the band search's SES
+        band = _band_from(result, fs)
+    (f, amp), (fe, ses), kurtogram = _spectra(x, fs, band, result.spectra, ses_name, bearing=bearing,
+                                              shaft_hz=shaft_hz, gear_teeth=result.gear_teeth)
+    fr = result.frequencies
+    fault_top = n_harmonics * max(fr.bpfi_hz, fr.two_bsf_hz) * 1.08
+    full_markers = _full_band_markers(result, location, gear_teeth=gear_teeth, traction_motor=traction_motor,
+                                      n_harmonics=n_harmonics)
+    emphasise = {"inner_race": {"BPFI"}, "outer_race": {"BPFO"}, "rolling_element": {"BSF", "2xBSF"}}.get(location, set())
+    low_markers = _markers(bearing, shaft_hz, n_harmonics=n_harmonics, gear_teeth=None,
+                           emphasise=emphasise, traction_motor=traction_motor, f_max=fault_top)
+    plots["spectrum"] = SpectrumPlot.from_spectrum(
+        f, amp, f"amplitude [{units}]", title="Amplitude spectrum, full band", markers=full_markers)
+    plots["spectrum_low"] = SpectrumPlot.from_spectrum(
+        f, amp, f"amplitude [{units}]", title=f"Amplitude spectrum, 0–{fault_top:.0f} Hz",
+        markers=low_markers, f_max_hz=min(fault_top, fs / 2))
+    band_text = f"band {band[0]:.0f}–{band[1]:.0f} Hz" if band else "whole band"
+    what = route.description if route is not None else "band search (prewhitened signal, constrained kurtogram)"
+    plots["ses"] = SpectrumPlot.from_spectrum(
+        fe, ses, "squared envelope [-]",
+        title=f"Squared envelope spectrum: {what} ({band_text})",
+        markers=low_markers, f_max_hz=min(fault_top, fe[-1]), log_y=False,
+        f_min_hz=min(2.0, 0.1 * shaft_hz) if shaft_hz else 2.0)
+    if kurtogram is not None and getattr(kurtogram, "kurtosis", None) is not None:
+        plots["kurtogram"] = KurtogramPlot.from_kurtogram(kurtogram)
+    return plots
 
-    classifier = _classifier(result.classifier)
-    return {
-        "title": f"{Path(source).name or source}" + (f" · {channel}" if channel else ""),
-        "identity": identity,
-        "metadata": metadata_rows,
-        "verdict": verdict,
-        "zone": zone,
-        "zone_text": ISO_ZONES.get(zone) if zone else None,
-        "zone_standard": result.severity.iso_note,
-        "warnings": warnings,
-        "indicators": indicator_rows,
-        "frequencies": freq_rows,
-        "evidence": evidence,
-        "harmonics": harmonic_rows,
-        "classifier": classifier,
-        "traction_motor": traction_motor,
-        "_plots": plots,
-    }
+
+def _full_band_markers(result, location, *, gear_teeth, traction_motor, n_harmonics) -> list:
+    """Markers of the full-band spectrum: the gear mesh and, on a traction motor, the 1st–12th harmonics
+    of WPF (or RPFO for an outer-race verdict) that the paper reads in the high band (P §3.1–3.2)."""
+    fs, shaft_hz, fr = result.fs_hz, result.shaft_hz, result.frequencies
+    markers = []
+    if gear_teeth:
+        markers = [m for m in _markers(result.bearing, shaft_hz, n_harmonics=n_harmonics, gear_teeth=gear_teeth,
+                                       emphasise={"GMF"}, traction_motor=traction_motor, f_max=fs / 2)
+                   if m.family == "GMF"]
+    if traction_motor:
+        line = "BPFI" if location != "outer_race" else "BPFO"
+        base = fr.bpfi_hz if line == "BPFI" else fr.bpfo_hz
+        name = "WPF" if line == "BPFI" else "RPFO"
+        markers += [Marker(k * base, f"{k}×{name}", line, k in (1, 8, 10, 12)) for k in range(1, 13) if k * base < fs / 2]
+    return markers
 
 
 def _classifier(c):

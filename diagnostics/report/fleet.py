@@ -126,17 +126,45 @@ def _direction(values):
 
 
 def _point_view(point, rows, *, quantity, unit, si, factors, levels, baseline_count, fault_links, colour):
-    from racewave.diagnostics.io.units import UNITS, quantity_of
+    """The trend of one measurement point: its records in order, the indicator values drawn in the display
+    ``unit`` (gaps with the reason where a record cannot be drawn), the alert levels, each record's row
+    and the trend direction."""
+    rows, xs, timed = _in_order(rows)
+    table, values = _value_table(rows, xs, quantity=quantity, unit=unit)
+    indicators, plots = _indicator_plots(point, table, values, xs, timed, unit=unit, si=si, factors=factors,
+                                         levels=levels, baseline_count=baseline_count, colour=colour)
+    out_rows = _record_rows(table, indicators, timed, fault_links)
+    ok_rows = [r for r in out_rows if r["status"] == "ok"]
+    latest = ok_rows[-1] if ok_rows else None
+    direction, change = _direction([r["rms_si"] if r["rms_si"] is not None else r["values"].get("rms") for r in ok_rows])
+    origins = sorted({r.get("time_source") for r in rows if r.get("time_source") and r.get("status") == "ok"})
+    ordered_by = ("time from " + " and ".join(origins)) if timed else "file name (no time in every record)"
+    return {"point": point, "rows": out_rows, "ordered_by": ordered_by, "indicators": indicators, "_plots": plots, "latest": latest,
+            "direction": direction, "change": change, "timed": timed, "n_records": len(out_rows),
+            "n_failed": sum(r["status"] != "ok" for r in out_rows),
+            "n_gaps": sum(1 for r in out_rows if r["gap"]),
+            "severity": latest["severity"] if latest else "failed"}
 
-    k_display = UNITS[unit][1]  # SI per display unit
-    # in time order when every scored record has a time (a failed record without one is listed last,
-    # not drawn); otherwise in the natural order of the file names
+
+def _in_order(rows):
+    """(rows, x of each, timed): in time order when every scored record has a time (a failed record
+    without one is listed last, not drawn); otherwise in the natural order of the file names, x = 1, 2, ..."""
     timed = all(_parse_time(r.get("recorded_at")) is not None for r in rows if r.get("status") == "ok") and \
         any(_parse_time(r.get("recorded_at")) is not None for r in rows)
     late = _dt.datetime.max
     rows = sorted(rows, key=lambda r: ((_parse_time(r.get("recorded_at")) or late) if timed else 0,
                                        _natural(Path(str(r.get("source"))).name)))
     xs = [(_parse_time(r["recorded_at"]) if timed else i + 1) for i, r in enumerate(rows)]
+    return rows, xs, timed
+
+
+def _value_table(rows, xs, *, quantity, unit):
+    """(one entry per record: row, x, values, gap reason; the values of each indicator in record order):
+    dimensional indicators from their SI value in the display ``unit``, ``None`` (a gap, with the reason)
+    for a failed record or one of another quantity or without a physical unit."""
+    from racewave.diagnostics.io.units import UNITS, quantity_of
+
+    k_display = UNITS[unit][1]  # SI per display unit
     table, values = [], {k: [] for k in INDICATORS}
     for r, x in zip(rows, xs):
         vals, why = {}, None
@@ -158,6 +186,12 @@ def _point_view(point, rows, *, quantity, unit, si, factors, levels, baseline_co
             values[key].append(v)
             vals[key] = v
         table.append({"row": r, "x": x, "values": vals, "gap": why})
+    return table, values
+
+
+def _indicator_plots(point, table, values, xs, timed, *, unit, si, factors, levels, baseline_count, colour):
+    """(indicator summaries: name, units, baseline, alert levels and where they come from; a trend plot per
+    indicator with its baseline, levels and gaps)."""
     indicators, plots = [], {}
     for key, (name, kind) in INDICATORS.items():
         ys = values[key]
@@ -189,6 +223,13 @@ def _point_view(point, rows, *, quantity, unit, si, factors, levels, baseline_co
                               xlabel="time" if timed else "record", ylabel=f"{name} [{u or '-'}]",
                               title=f"{name} — {point}", levels=lines, x_is_time=timed, gaps_x=gap_x,
                               x_ticklabels=None if timed else [str(i + 1) for i in range(len(drawn))])
+    return indicators, plots
+
+
+def _record_rows(table, indicators, timed, fault_links) -> list:
+    """One row per record for the page: its severity (the worse of the verdict's and the trend's: the
+    highest alert level any indicator reached), the levels exceeded, the headline and the link to its
+    fault report."""
     lv_of = {i["key"]: i["levels"] for i in indicators}
     name_of = {i["key"]: i["name"] for i in indicators}
     out_rows = []
@@ -222,16 +263,7 @@ def _point_view(point, rows, *, quantity, unit, si, factors, levels, baseline_co
             "values": t["values"], "rms_si": r.get("rms_si"), "href": (fault_links or {}).get(r.get("source")),
             "classifier": summ.get("classifier"),
         })
-    ok_rows = [r for r in out_rows if r["status"] == "ok"]
-    latest = ok_rows[-1] if ok_rows else None
-    direction, change = _direction([r["rms_si"] if r["rms_si"] is not None else r["values"].get("rms") for r in ok_rows])
-    origins = sorted({r.get("time_source") for r in rows if r.get("time_source") and r.get("status") == "ok"})
-    ordered_by = ("time from " + " and ".join(origins)) if timed else "file name (no time in every record)"
-    return {"point": point, "rows": out_rows, "ordered_by": ordered_by, "indicators": indicators, "_plots": plots, "latest": latest,
-            "direction": direction, "change": change, "timed": timed, "n_records": len(out_rows),
-            "n_failed": sum(r["status"] != "ok" for r in out_rows),
-            "n_gaps": sum(1 for r in out_rows if r["gap"]),
-            "severity": latest["severity"] if latest else "failed"}
+    return out_rows
 
 
 def build_asset_view(rows, *, asset, units=None, factors=(2.0, 4.0, 8.0), levels=None, baseline_count=1,

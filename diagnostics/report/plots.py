@@ -6,7 +6,8 @@ a 60 s record at 50 kHz becomes a few thousand points), with
 * ``plot(fig)`` drawing it on an explicit :class:`matplotlib.figure.Figure` (never pyplot's global
   state),
 * ``to_dict()`` giving the same numbers for the JSON twin of a report,
-* :func:`render_svg` turning it into an SVG fragment that can be pasted into an HTML page.
+* :func:`render_svg` (in :mod:`._svg`, re-exported here) turning it into an SVG fragment that can be
+  pasted into an HTML page.
 
 Display reduction keeps what a reader must see: a waveform becomes its minimum/maximum per pixel
 column (so impulses survive), a spectrum becomes the maximum per frequency bin at the frequency where
@@ -18,14 +19,14 @@ the only rcParams touched (SVG font handling and the id hash salt) are set insid
 """
 from __future__ import annotations
 
-import io
 import math
-import re
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from racewave.diagnostics.errors import InputError
+
+from ._svg import render_svg  # noqa: F401  (drawing any plot of this module into an SVG fragment)
 
 __all__ = [
     "Marker",
@@ -61,7 +62,6 @@ _GRID = "#d9dee3"
 _LINE = "#1f5f99"
 #: ``axes.titley`` fixed at the top (no plot has decorations above its axes): matplotlib otherwise places
 #: every title by measuring all tick labels, a sixth of a page's drawing time
-_SVG_RC = {"svg.fonttype": "none", "svg.hashsalt": "racewave-report", "svg.image_inline": True, "axes.titley": 1.0}
 
 
 # --------------------------------------------------------------------------------------------------
@@ -172,6 +172,21 @@ def _pretty(text):
     return str(text).replace("^2", "²").replace("^3", "³")
 
 
+_SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+
+
+def _log_tick_label(value, _pos=None) -> str:
+    """Label of a major tick of a logarithmic axis in plain text: ``10⁻³`` at a decade, ``2×10⁻³`` between
+    decades; the numbers matplotlib's default labels show, without its mathtext parser (which each
+    process would build for the first such label)."""
+    if not (value > 0 and math.isfinite(value)):
+        return ""
+    exponent = math.floor(math.log10(value) + 1e-9)
+    mantissa = value / 10.0 ** exponent
+    power = "10" + str(exponent).translate(_SUPERSCRIPT)
+    return power if abs(mantissa - 1.0) < 1e-9 else f"{mantissa:.3g}×{power}"
+
+
 def _style_axes(ax):
     ax.set_facecolor("white")
     for side in ("top", "right"):
@@ -262,8 +277,9 @@ class SpectrumPlot:
             floor = max(pos.min(), np.percentile(pos, 0.5) * 0.3) if pos.size else 1e-12
             a = np.where(a > floor, a, floor)
             ax.set_yscale("log")
-            from matplotlib.ticker import NullFormatter
+            from matplotlib.ticker import FuncFormatter, NullFormatter
 
+            ax.yaxis.set_major_formatter(FuncFormatter(_log_tick_label))
             ax.yaxis.set_minor_formatter(NullFormatter())
         ax.plot(f, a, color=_LINE, linewidth=0.7)
         if f.size:
@@ -317,6 +333,7 @@ class HarmonicChart:
     title: str = "Harmonic indicators"
     threshold_db: float | None = None
     margins_in = (0.8, 0.25, 0.6, 0.3)
+    wspace = 0.08  # the four panels sit close together
 
     def _panels(self):
         domains = []
@@ -570,63 +587,3 @@ class LinePlot:
                            for s in self.series],
                 "levels": [{"y": lv.y, "label": lv.label} for lv in self.levels],
                 "x_ticklabels": self.x_ticklabels, "gaps_x": [conv(v) for v in self.gaps_x]}
-
-
-# --------------------------------------------------------------------------------------------------
-# SVG rendering
-# --------------------------------------------------------------------------------------------------
-_ID_RE = re.compile(r'\bid="([^"]+)"')
-_URL_RE = re.compile(r"url\(#([^)]+)\)")
-_HREF_RE = re.compile(r'href="#([^"]+)"')
-
-
-def _clean_svg(text: str, prefix: str) -> str:
-    """Make matplotlib's SVG embeddable: drop the XML prolog, DOCTYPE, RDF metadata and the global
-    ``*{...}`` style block, and prefix every id (several figures share one HTML document)."""
-    start = text.find("<svg")
-    text = text[start:]
-    text = re.sub(r"<metadata>.*?</metadata>", "", text, flags=re.S)
-    text = re.sub(r"<defs>\s*<style[^>]*>.*?</style>\s*</defs>", "", text, flags=re.S)
-    text = _ID_RE.sub(lambda m: f'id="{prefix}{m.group(1)}"', text)
-    text = _URL_RE.sub(lambda m: f"url(#{prefix}{m.group(1)})", text)
-    text = _HREF_RE.sub(lambda m: f'href="#{prefix}{m.group(1)}"', text)
-    # let CSS size the figure: keep the viewBox, drop the fixed width/height in pt
-    text = re.sub(r'^<svg([^>]*?) width="[^"]*" height="[^"]*"', r'<svg\1', text, count=1)
-    text = text.replace("<svg", f'<svg class="plot" role="img" aria-labelledby="{prefix}title"', 1)
-    return text.strip()
-
-
-def render_svg(plot, key: str, *, width_in=9.0, height_in=2.8, title: str | None = None) -> str:
-    """Draw ``plot`` (anything with ``plot(fig)``) into an SVG fragment for inline use in HTML.
-
-    Parameters
-    ----------
-    plot : object with ``plot(fig)``
-    key : str
-        Unique name of the figure inside its page (letters, digits, ``-``); prefixes all SVG ids.
-    width_in, height_in : float
-        Figure size [in] (the page scales it to its column width).
-    title : str, optional
-        Accessible title of the image (escaped).
-    """
-    if not re.fullmatch(r"[A-Za-z][A-Za-z0-9_-]*", key):
-        raise InputError(f"figure key must be letters, digits, '-' or '_', got {key!r}")
-    import matplotlib
-    from matplotlib.backends.backend_svg import FigureCanvasSVG
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(width_in, height_in), dpi=72, facecolor="white")
-    FigureCanvasSVG(fig)
-    buf = io.StringIO()
-    with matplotlib.rc_context(_SVG_RC):
-        plot.plot(fig)
-        # fixed margins in inches (constrained layout would double the drawing time of a report)
-        left, right, bottom, top = getattr(plot, "margins_in", (0.8, 0.25, 0.5, 0.3))
-        fig.subplots_adjust(left=left / width_in, right=1 - right / width_in, bottom=bottom / height_in,
-                            top=1 - top / height_in, wspace=0.08 if isinstance(plot, HarmonicChart) else 0.25)
-        fig.savefig(buf, format="svg", metadata={"Creator": None, "Date": None, "Format": None, "Type": None})
-    svg = _clean_svg(buf.getvalue(), f"{key}-")
-    from markupsafe import escape
-
-    label = escape(title or getattr(plot, "title", "") or key)
-    return svg.replace(">", f'><title id="{key}-title">{label}</title>', 1)

@@ -179,13 +179,39 @@ def build_trend_view(entries, *, factors=DEFAULT_FACTORS, levels=None, baseline_
             not 1 <= baseline_count <= len(entries):
         raise InputError(f"baseline_count must be an integer in [1, {len(entries)}], got {baseline_count!r}")
 
-    # indicator table per entry
+    per_entry, names, units, display = _indicator_table(entries)
+    unknown = sorted(set(levels) - set(names))
+    if unknown:
+        raise InputError(f"levels given for unknown indicators {unknown}; indicators are {names}")
+    timed = all(e.time is not None for e in entries)
+    indicator_levels, plots = _trend_plots(entries, per_entry, names, units, display, timed, factors=factors,
+                                           levels=levels, baseline_count=baseline_count)
+    rows = _trend_rows(entries, per_entry, names, display, indicator_levels)
+    order_origin = sorted({e.time_origin for e in entries if e.time_origin})
+    if asset is None:
+        parents = {str(Path(str(e.extra.get("source", e.label))).parent) for e in entries}
+        asset = parents.pop() if len(parents) == 1 else "several folders"
+    return {
+        "asset": str(asset),
+        "n_records": len(entries),
+        "ordered_by": ("time from " + " and ".join(order_origin)) if timed else "file name (no time found in every record)",
+        "factors": factors,
+        "baseline_count": baseline_count,
+        "indicators": [{"key": n, "name": display[n], "unit": units[n], **indicator_levels[n]} for n in names],
+        "rows": rows,
+        "latest": rows[-1],
+        "_plots": plots,
+    }
+
+
+def _indicator_table(entries):
+    """(per entry: its numeric indicator values and score result; the indicator keys in first-seen order;
+    their units; their display names)."""
     per_entry, names, units, display = [], [], {}, {}
     for e in entries:
         result = as_score_result(e.result)
-        rows = _indicator_rows(result.indicators)
         vals = {}
-        for r in rows:
+        for r in _indicator_rows(result.indicators):
             if r["key"] in _REDUNDANT:
                 continue
             if isinstance(r["value"], (int, float)) and r["value"] is not None:
@@ -195,14 +221,13 @@ def build_trend_view(entries, *, factors=DEFAULT_FACTORS, levels=None, baseline_
                 units.setdefault(r["key"], r["unit"])
                 display.setdefault(r["key"], r["name"])
         per_entry.append((vals, result))
-    unknown = sorted(set(levels) - set(names))
-    if unknown:
-        raise InputError(f"levels given for unknown indicators {unknown}; indicators are {names}")
+    return per_entry, names, units, display
 
-    timed = all(e.time is not None for e in entries)
+
+def _trend_plots(entries, per_entry, names, units, display, timed, *, factors, levels, baseline_count):
+    """(per indicator: baseline, alert levels and their origin; a trend plot per indicator)."""
     xs = [e.time for e in entries] if timed else list(range(1, len(entries) + 1))
     ticklabels = None if timed else [e.label for e in entries]
-
     indicator_levels, plots = {}, {}
     for name in names:
         ys = [v.get(name, math.nan) for v, _ in per_entry]
@@ -226,11 +251,13 @@ def build_trend_view(entries, *, factors=DEFAULT_FACTORS, levels=None, baseline_
             [Series(tuple(xs), tuple(ys), "", "#1f5f99")], xlabel="time" if timed else "",
             ylabel=f"{display[name]} [{units[name] or '-'}]", title=display[name], levels=lines,
             x_ticklabels=ticklabels, x_is_time=timed)
+    return indicator_levels, plots
 
+
+def _trend_rows(entries, per_entry, names, display, indicator_levels) -> list:
+    """One row per record: its verdict, ISO zone and the highest alert level its indicators reached."""
     rows = []
     for e, (vals, result) in zip(entries, per_entry):
-        verdict = verdict_view(result)
-        zone = result.severity.iso_zone
         by_level, worst = {}, 0
         for name, v in vals.items():
             lv = indicator_levels[name]["levels"]
@@ -244,26 +271,11 @@ def build_trend_view(entries, *, factors=DEFAULT_FACTORS, levels=None, baseline_
         trend_sev = ["ok", *_LEVEL_NAMES][worst]
         rows.append({
             "label": e.label, "time": e.time.isoformat(sep=" ") if e.time else "—", "origin": e.time_origin,
-            "href": e.report_href, "verdict": verdict, "zone": zone, "trend_severity": trend_sev,
-            "trend_label": SEVERITY_LABEL[trend_sev], "exceeded": exceeded,
+            "href": e.report_href, "verdict": verdict_view(result), "zone": result.severity.iso_zone,
+            "trend_severity": trend_sev, "trend_label": SEVERITY_LABEL[trend_sev], "exceeded": exceeded,
             "values": {n: vals.get(n) for n in names},
         })
-    latest = rows[-1]
-    order_origin = sorted({e.time_origin for e in entries if e.time_origin})
-    if asset is None:
-        parents = {str(Path(str(e.extra.get("source", e.label))).parent) for e in entries}
-        asset = parents.pop() if len(parents) == 1 else "several folders"
-    return {
-        "asset": str(asset),
-        "n_records": len(entries),
-        "ordered_by": ("time from " + " and ".join(order_origin)) if timed else "file name (no time found in every record)",
-        "factors": factors,
-        "baseline_count": baseline_count,
-        "indicators": [{"key": n, "name": display[n], "unit": units[n], **indicator_levels[n]} for n in names],
-        "rows": rows,
-        "latest": latest,
-        "_plots": plots,
-    }
+    return rows
 
 
 def _safe_key(name):

@@ -274,17 +274,34 @@ def open_store(location) -> ResultStore:
     if engine.dialect.name == "sqlite":
         sa.event.listen(engine, "connect", _sqlite_pragmas)
     md, table = _metadata()
-    try:
-        md.create_all(engine, checkfirst=True)
-    except sa.exc.DBAPIError as exc:
-        # two scorers creating the table at the same moment: the other one won (SQLite says "already
-        # exists"; PostgreSQL "relation already exists" or a unique violation in its catalogue); anything
-        # else leaves no table behind and is the database's own problem
-        if not _has_table(engine):
+    _create_table(md, engine, location)
+    return ResultStore(url, engine, table)
+
+
+def _create_table(md, engine, location, attempts=6) -> None:
+    """Create the store's table unless it exists. Two scorers creating it at the same moment: the loser's
+    error (SQLite: "already exists", or "database is locked" when its read snapshot went stale under the
+    winner's commit; PostgreSQL: "relation already exists" or a unique violation in its catalogue) is not
+    a failure when the table exists afterwards, and a lock is waited for (up to ~1.6 s in all); anything
+    else is the database's own problem, said in one line."""
+    import time
+
+    import sqlalchemy as sa
+
+    transient = (sa.exc.OperationalError, sa.exc.IntegrityError, sa.exc.ProgrammingError)
+    for attempt in range(attempts):
+        try:
+            md.create_all(engine, checkfirst=True)
+            return
+        except sa.exc.DBAPIError as exc:
+            if _has_table(engine):
+                return
+            if isinstance(exc, transient) and attempt + 1 < attempts:
+                time.sleep(0.05 * 2 ** attempt)
+                continue
             msg = " ".join(str(exc.orig if getattr(exc, "orig", None) else exc).split())
             what = "cannot open the database" if isinstance(exc, sa.exc.OperationalError) else "not a results database"
             raise InputError(f"--store {location}: {what} ({msg})") from None
-    return ResultStore(url, engine, table)
 
 
 def summary_of(row: dict) -> dict:

@@ -302,8 +302,9 @@ def _open_after(barrier, location, queue):
 
 
 def test_two_scorers_creating_a_new_store_at_the_same_moment_both_go_on(tmp_path, store_at):
-    """Both create the table of an empty store at once; the loser's catalogue error (PostgreSQL: 'relation
-    already exists' or a unique violation on pg_type, 9 of 20 rounds before) is not a failure."""
+    """Both create the table of an empty store at once; the loser's error is not a failure (PostgreSQL:
+    'relation already exists' or a unique violation on pg_type, 9 of 20 rounds before; SQLite under load:
+    'database is locked', its read snapshot gone stale under the winner's commit)."""
     import multiprocessing as mp
     import sqlalchemy as sa
 

@@ -29,7 +29,7 @@ import warnings as _warnings
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-from .errors import InputError, RacewaveError
+from .errors import InputError
 
 __all__ = ["BatchSettings", "BatchSummary", "score_batch", "score_task", "settings_key", "code_version",
            "row_from_result"]
@@ -368,42 +368,11 @@ def _run_local(payloads, workers, on_row):
 
 
 def _run_dask(payloads, scheduler, on_row):
-    try:
-        from distributed import Client, as_completed
-    except ImportError as exc:  # pragma: no cover - a dependency
-        raise InputError(f"--scheduler needs dask.distributed: {exc}") from None
-    try:
-        client = scheduler if hasattr(scheduler, "submit") else Client(scheduler, timeout="10s")
-    except (OSError, TimeoutError, ValueError) as exc:
-        raise InputError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
-    own = client is not scheduler
-    try:
-        n_slots = max(1, sum(client.nthreads().values()))
-        it = iter(payloads)
-        ac = as_completed()
+    from .parallel import run_dask
 
-        def submit(p):
-            ac.add(client.submit(score_task, p, pure=False, key=f"racewave-score-{p['sha256'][:12]}-{p['index']}"))
-
-        for _ in range(2 * n_slots):
-            p = next(it, None)
-            if p is None:
-                break
-            submit(p)
-        for fut in ac:
-            try:
-                row = fut.result()
-            except Exception as exc:  # noqa: BLE001 - score_task never raises: the worker or cluster failed
-                raise RacewaveError(f"a Dask task failed ({type(exc).__name__}: {exc}); the scored records are "
-                                    f"in the store, run the same command again to score the rest") from None
-            on_row(row)
-            fut.release()
-            p = next(it, None)
-            if p is not None:
-                submit(p)
-    finally:
-        if own:
-            client.close()
+    run_dask(score_task, payloads, scheduler, on_row, key=lambda p: f"racewave-score-{p['sha256'][:12]}-{p['index']}",
+             purpose="scoring records on a Dask cluster (--scheduler)",
+             failed="the scored records are in the store, run the same command again to score the rest")
 
 
 # ------------------------------------------------------------------------------------------ the batch

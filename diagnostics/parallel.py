@@ -1,8 +1,9 @@
-"""Local worker processes for batch work: one bounded process pool shared by scoring batches
-(:mod:`diagnostics.batch`) and dataset generation (:mod:`simulator.build.executors`).
+"""Worker processes for batch work, shared by scoring batches (:mod:`diagnostics.batch`) and dataset generation
+(:mod:`simulator.build.executors`): one bounded local process pool and one bounded loop over a Dask cluster.
 
-``concurrent.futures.ProcessPoolExecutor`` with the ``spawn`` start method (nothing inherited from the parent);
-at most ``2 × workers`` tasks in flight, so the parent's memory does not grow with the number of tasks; results
+Local: ``concurrent.futures.ProcessPoolExecutor`` with the ``spawn`` start method (nothing inherited from the
+parent). Dask: the tasks of an existing ``distributed`` cluster (an address or a client). Either way at most
+``2 ×`` the worker slots of tasks in flight, so the parent's memory does not grow with the number of tasks; results
 handed to ``on_result`` in completion order; each worker watches its parent and exits when it is gone.
 """
 from __future__ import annotations
@@ -10,9 +11,9 @@ from __future__ import annotations
 import os
 import time
 
-from .errors import RacewaveError
+from .errors import InputError, RacewaveError, require
 
-__all__ = ["watch_parent", "run_bounded"]
+__all__ = ["watch_parent", "run_bounded", "run_dask"]
 
 
 def watch_parent(parent_pid: int, period_s: float = 0.5) -> None:
@@ -71,3 +72,47 @@ def run_bounded(fn, payloads, workers: int, on_result, *, args=(), died: str) ->
             for fut in pending:
                 fut.cancel()
             raise
+
+
+def run_dask(fn, payloads, scheduler, on_result, *, args=(), key, purpose: str, failed: str) -> None:
+    """Run ``fn(payload, *args)`` for every payload on a Dask distributed cluster, at most ``2 ×`` its worker
+    threads in flight, calling ``on_result(result)`` in completion order in the parent.
+
+    ``scheduler`` is an address (``tcp://host:port``: a client is opened here and closed at the end) or a
+    ``distributed.Client`` (left open). ``key(payload)`` is the task's Dask key; ``purpose`` names what needs
+    Dask in the error of a missing installation (:func:`diagnostics.errors.require`). ``fn`` must not raise
+    (it returns its failures), so a failed task is the worker's or the cluster's: :class:`RacewaveError` with
+    ``failed`` appended (what the user does next). An unreachable scheduler is an :class:`InputError`.
+    """
+    distributed = require("distributed", purpose)
+    try:
+        client = scheduler if hasattr(scheduler, "submit") else distributed.Client(scheduler, timeout="10s")
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise InputError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
+    own = client is not scheduler
+    try:
+        n_slots = max(1, sum(client.nthreads().values()))
+        it = iter(payloads)
+        ac = distributed.as_completed()
+
+        def submit(p):
+            ac.add(client.submit(fn, p, *args, pure=False, key=key(p)))
+
+        for _ in range(2 * n_slots):
+            p = next(it, None)
+            if p is None:
+                break
+            submit(p)
+        for fut in ac:
+            try:
+                res = fut.result()
+            except Exception as exc:  # noqa: BLE001 - fn never raises: the worker or the cluster failed
+                raise RacewaveError(f"a Dask task failed ({type(exc).__name__}: {exc}); {failed}") from None
+            on_result(res)
+            fut.release()
+            p = next(it, None)
+            if p is not None:
+                submit(p)
+    finally:
+        if own:
+            client.close()

@@ -359,6 +359,36 @@ def _stiffness_g(sphi, cphi, a_term, s_smooth, fpar, ipar):
     return -fpar[P_EXPONENT] * _log1p(fpar[P_ST_UW] * (factor - 1.0))
 
 
+#: bound on the relative size of the dropped tail of ``G``'s series (:func:`_series_terms`), 2^-60
+SERIES_TAIL = 2.0 ** -60
+
+
+@njit(inline="always")
+def _series_terms(wabs, fpar, o, k):
+    """Number of terms of ``G(w) = Σ_{i=1..k} g_i w^i`` (coefficients at ``fpar[o:o+k]``) that represent it to
+    :data:`SERIES_TAIL` relative for every ``|w| ≤ wabs`` (``wabs < 1``; docs/model.md §3.5).
+
+    The dropped terms ``i > K`` sum to at most ``g_max wabs^{K+1}/(1 − wabs)`` with ``g_max = max_{i≥2} |g_i|``,
+    against the leading term ``|g_1 w|``; the smallest ``K`` with ``(g_max/|g_1|) wabs^K/(1 − wabs)`` below the
+    bound is kept. The terms beyond it are far below rounding (2^-53), so the sum is that of all ``k`` terms to
+    rounding; the waviness of a few µm gives ``|w| ~ 1e-3`` and 6–8 of the ``k`` terms.
+    """
+    g1 = abs(fpar[o])
+    if not (wabs < 1.0) or g1 == 0.0:
+        return k
+    gmax = 0.0
+    for i in range(1, k):
+        if abs(fpar[o + i]) > gmax:
+            gmax = abs(fpar[o + i])
+    lim = SERIES_TAIL * g1 * (1.0 - wabs)
+    bound = gmax * wabs
+    n = 1
+    while n < k and bound > lim:
+        bound *= wabs
+        n += 1
+    return n
+
+
 @njit
 def _stiffness_g_all(trig, a_term, s_smooth, fpar, ipar, g, w):
     """:func:`_stiffness_g` for every roller into ``g`` (``w``: scratch of ≥ Z entries). In the signed mode with
@@ -382,10 +412,13 @@ def _stiffness_g_all(trig, a_term, s_smooth, fpar, ipar, g, w):
         c = fpar[P_ST_COEF + k]
         for j in range(nz):
             w[j] = w[j] * sphi[j] + c
+    wabs = 0.0
     for j in range(nz):
         w[j] = w[j] * sphi[j] / s_smooth[j]
-    n_g = int(fpar[P_ST_NG])
+        if abs(w[j]) > wabs:  # a NaN is never larger: such a roller gets the direct formula below
+            wabs = abs(w[j])
     o = P_ST_COEF + ST_MAX_NP
+    n_g = _series_terms(wabs, fpar, o, int(fpar[P_ST_NG]))
     c = fpar[o + n_g - 1]
     for j in range(nz):
         g[j] = c

@@ -9,7 +9,7 @@ import numpy as np
 
 from racewave.simulator.core.bearing.layout import (
     I_N_ROLLERS, I_RACE, I_STIFFNESS_MODE, K_BETA, K_BETADOT, K_THETA, K_THETADOT, K_X, K_Z, P_COMPL_RACE,
-    P_COMPL_ROLLER, P_GRAVITY, P_I_CAGE, P_I_ROLLER, P_M_ROLLER, P_MU_CAGE, P_R_IN, P_R_M, P_R_OU, P_R_R,
+    P_COMPL_ROLLER, P_Q_FLOOR, P_GRAVITY, P_I_CAGE, P_I_ROLLER, P_M_ROLLER, P_MU_CAGE, P_R_IN, P_R_M, P_R_OU, P_R_R,
     R_FX_HOUSING, R_FX_ROTOR, R_FZ_HOUSING, R_FZ_ROTOR, R_T_HOUSING, R_T_ROTOR, RACE_INNER, RACE_NONE, STIFF_OFF,
 )
 from racewave.simulator.core.bearing.layout import (
@@ -71,8 +71,11 @@ def _stiffness_terms(state, fpar, ipar, a_term, s_smooth):
     # smooth-race log sum is affine in A: s_0(A) = s_0(0) − (C_1 + C_2) A
     s00 = _smooth_log_sum(0.0, race == RACE_INNER, fpar)
     csum = fpar[P_COMPL_ROLLER] + fpar[P_COMPL_RACE]
+    q_floor = fpar[P_Q_FLOOR]
+    a_floor = _load_term(q_floor, fpar)  # the rollers out of contact share the floored load's term
     for j in range(nz):
-        a_term[j] = _load_term(state[4 * nz + 2 + j], fpar)
+        q = state[4 * nz + 2 + j]
+        a_term[j] = _load_term(q, fpar) if q > q_floor else a_floor
         s_smooth[j] = s00 - csum * a_term[j]
 
 

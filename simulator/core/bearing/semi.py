@@ -218,6 +218,16 @@ def _carry_valid(carry, state, kin0, nz):
     return True
 
 
+@njit(inline="always")
+def _exp_small(x):
+    """``e^x`` [-]: for ``|x| < 1e-5`` (the change of the log stiffness factor ``g`` of docs/model.md §3.5 between
+    two lagged loads) the cubic Taylor polynomial, whose truncation ``x⁴/24 < 5e-22`` is far below rounding;
+    libm otherwise."""
+    if abs(x) < 1e-5:
+        return 1.0 + x * (1.0 + x * (0.5 + x * (1.0 / 6.0)))
+    return math.exp(x)
+
+
 @njit
 def _rhs_lin_carried(y, trig, g, carry, fpar, ipar, dy, k_in, k_ou):
     """:func:`_rhs_lin` at the state and ring of the previous step's end-of-step pass, from its carried
@@ -242,7 +252,7 @@ def _rhs_lin_carried(y, trig, g, carry, fpar, ipar, dy, k_in, k_ou):
         thrd = y[3 * nz + j]
         n_in = n_old[j]
         if n_in > 0.0 and g[j] != g_old[j]:
-            n_in *= math.exp(g[j] - g_old[j])
+            n_in *= _exp_small(g[j] - g_old[j])
         n_ou = n_in + cent * sigd * sigd
         f_in = mu_in[j] * n_in
         k_in[j] = sl_in[j] * n_in

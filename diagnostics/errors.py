@@ -54,6 +54,7 @@ OPTIONAL = {
     "skops": ("skops", "ml"),
     "nptdms": ("npTDMS", "formats"),
     "pyuff": ("pyuff", "formats"),
+    "psycopg": ("psycopg[binary]", "postgresql"),
 }
 
 

@@ -77,7 +77,7 @@ def add_record_options(p, *, single=True, bearing_required=True):
     batch = p.add_argument_group("many records", "folders give assets and measurement points by their layout "
                                  "(FOLDER/ASSET/POINT/files) or a manifest")
     batch.add_argument("--store", metavar="FILE.sqlite|URL", help="results store: a SQLite file (created on first "
-                       "use) or a SQLAlchemy URL such as postgresql+psycopg://host/fleet" +
+                       "use) or a SQLAlchemy URL such as postgresql+psycopg://host/fleet (extra: racewave[postgresql])" +
                        ("; default for many records: racewave-results.sqlite here" if single else
                         "; default: a temporary store"))
     batch.add_argument("--manifest", metavar="FILE.csv|.toml", help="asset, point and per-record settings by file "

@@ -328,3 +328,12 @@ def test_two_scorers_creating_a_new_store_at_the_same_moment_both_go_on(tmp_path
         finally:
             engine.dispose()
     assert errors == []
+
+
+def test_a_missing_database_driver_names_the_extra(monkeypatch):
+    """A PostgreSQL URL without its driver: one line naming the extra that installs it (not a traceback)."""
+    from racewave.diagnostics.errors import MissingDependency
+
+    monkeypatch.setitem(sys.modules, "psycopg", None)      # import psycopg now fails as if not installed
+    with pytest.raises(MissingDependency, match=r"psycopg\[binary\].*pip install 'racewave\[postgresql\]'"):
+        open_store("postgresql+psycopg://nobody@127.0.0.1:1/fleet")

@@ -34,7 +34,7 @@ D: vibration severe enough to cause damage.
 from __future__ import annotations
 
 import numpy as np
-import scipy.fft as sfft
+from . import _fft as sfft
 
 from .errors import InputError, check_range
 from .spectra import check_fs, check_signal

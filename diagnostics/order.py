@@ -22,7 +22,7 @@
 from __future__ import annotations
 
 import numpy as np
-import scipy.fft as sfft
+from . import _fft as sfft
 
 from .errors import InputError, check_range
 from .spectra import amplitude_spectrum, check_fs, check_signal

@@ -38,7 +38,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.fft as sfft
+from . import _fft as sfft
 
 from .envelope.band import _band_power, _sk_of_envelope, _tapered
 from .envelope.kurtogram import _kurtogram_cap, _kurtogram_from_spec

@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-import scipy.fft as sfft
+from . import _fft as sfft
 
 from .diagnosis import DiagnosisRules, Evidence, collect_channel_evidence, diagnose, line_false_alarm
 from .errors import InputError, check_range

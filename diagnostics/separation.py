@@ -26,7 +26,7 @@ import functools
 import math
 
 import numpy as np
-import scipy.fft as sfft
+from . import _fft as sfft
 
 from .errors import InputError, check_range
 from .spectra import check_fs, check_signal

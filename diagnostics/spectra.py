@@ -18,7 +18,7 @@ from __future__ import annotations
 import functools
 
 import numpy as np
-import scipy.fft as sfft
+from . import _fft as sfft
 
 from .errors import InputError, check_range
 

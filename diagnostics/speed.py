@@ -30,7 +30,7 @@ import math
 from dataclasses import dataclass, replace
 
 import numpy as np
-import scipy.fft as sfft
+from . import _fft as sfft
 from statistics import NormalDist  # inverse normal CDF without importing scipy.stats (start-up cost)
 
 from .errors import InputError, check_range

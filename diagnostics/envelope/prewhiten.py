@@ -3,7 +3,7 @@ without its ends, where whitening turns the leakage of strong discrete lines int
 from __future__ import annotations
 
 import numpy as np
-import scipy.fft as sfft
+from .. import _fft as sfft
 
 from ..errors import check_range
 from ..spectra import check_fs, check_signal

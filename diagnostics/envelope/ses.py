@@ -6,7 +6,7 @@ from __future__ import annotations
 import functools
 
 import numpy as np
-import scipy.fft as sfft
+from .. import _fft as sfft
 
 from ..errors import check_range
 from ..spectra import check_fs, check_signal

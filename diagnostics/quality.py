@@ -41,29 +41,42 @@ def _runs(mask):
     return np.stack([np.flatnonzero(d == 1), np.flatnonzero(d == -1)], axis=1)
 
 
-def _discontinuities(x):
-    d = np.diff(x)
-    n = d.size
+def _abs_differences(x, idx):
+    """``|x[i+1] − x[i]|`` at the indices ``idx`` (the same numbers as ``np.abs(np.diff(x))[idx]``)."""
+    return np.abs(x[idx + 1] - x[idx])
+
+
+def _discontinuities(x, block=1 << 16):
+    """Isolated steps: first differences beyond the false-alarm level ``z(α/n)·σ`` (σ from the differences' MAD)
+    that exceed ``_ISOLATION`` times every other difference within ``_NEIGHBOURS`` samples.
+
+    The differences are formed ``block`` samples at a time (no record-sized array beside the record): the MAD
+    from at most 10^5 evenly spaced differences, the candidates block by block, their neighbours at the
+    candidates only — the same numbers as on the whole array of differences.
+    """
+    n = x.size - 1
     if n < 4 * _NEIGHBOURS:
         return np.zeros(0, dtype=np.intp)
-    sub = d[:: max(1, n // 100_000)]  # the spread from at most 10^5 differences (ample for a MAD)
+    step = max(1, n // 100_000)
+    sub = x[1:n + 1:step] - x[0:n:step]  # every step-th difference (ample for a MAD)
     sigma = 1.4826 * float(np.median(np.abs(sub - np.median(sub))))
     if sigma <= 0:
-        sigma = float(np.std(d))
+        sigma = float(np.std(np.diff(x)))  # a mostly constant record: rare, the whole array is fine
     if sigma <= 0:
         return np.zeros(0, dtype=np.intp)
-    ad = np.abs(d, out=d)  # |d| in the differences' own array
-    z = float(-NormalDist().inv_cdf(_ALPHA / n))
-    cand = np.flatnonzero(ad > z * sigma)
+    level = float(-NormalDist().inv_cdf(_ALPHA / n)) * sigma
+    found = [np.flatnonzero(np.abs(np.diff(x[lo:min(n, lo + block) + 1])) > level) + lo
+             for lo in range(0, n, block)]
+    cand = np.concatenate(found) if found else np.zeros(0, dtype=np.intp)
     if cand.size == 0:
         return cand
     # the _NEIGHBOURS differences on either side of each candidate (zero beyond the record)
     offsets = np.arange(-_NEIGHBOURS, _NEIGHBOURS + 1)
     at = cand[:, None] + offsets[None, :]
     inside = (at >= 0) & (at < n)
-    win = np.where(inside, ad[np.clip(at, 0, n - 1)], 0.0)
+    win = np.where(inside, _abs_differences(x, np.clip(at, 0, n - 1)), 0.0)
     around = np.maximum(win[:, :_NEIGHBOURS].max(axis=1), win[:, _NEIGHBOURS + 1:].max(axis=1))
-    return (cand[ad[cand] > _ISOLATION * around] + 1).astype(np.intp)  # the step lies between i and i + 1
+    return (cand[_abs_differences(x, cand) > _ISOLATION * around] + 1).astype(np.intp)  # step between i, i + 1
 
 
 def _whitened_steps(x, fs, y, mean=0.0):

@@ -100,10 +100,7 @@ def _ses_from_spec(spec, nfft, n, fs, lo, hi, max_hz):
     env[..., m:] = 0.0
     # keep the frequency resolution of the original record: fs/nfft
     nfft_env = max(m, int(round(rate * nfft / fs)))
-    f = sfft.rfftfreq(nfft_env, 1.0 / rate)
-    top = min(hi - lo, max_hz if max_hz is not None else np.inf, f[-1])
-    k = int(np.count_nonzero(f <= top + 0.5 * (f[1] - f[0])))  # a prefix: f increases
-    f = f[:k].copy()
+    f, k = _frequency_prefix(nfft_env, rate, min(hi - lo, max_hz if max_hz is not None else np.inf))
     # env is zero after m: its transform is that of the envelope padded to nfft_env
     if nfft_env == length and length % 2 == 0:
         ses = np.abs(_rfft_head_in_place(env, k))
@@ -112,6 +109,21 @@ def _ses_from_spec(spec, nfft, n, fs, lo, hi, max_hz):
     del env
     ses *= (2.0 / w_sum) * (peak * peak)
     return f, ses
+
+
+def _frequency_prefix(nfft, rate, top_hz):
+    """The bins ``i·Δf`` (``Δf = rate/nfft`` [Hz]) of an ``nfft``-point rfft up to ``top_hz`` (+ half a bin):
+    ``(f, k)`` — the first ``k`` values of ``scipy.fft.rfftfreq(nfft, 1/rate)``, the same numbers, without the
+    full-length array (for a long record's envelope that is two arrays the size of the spectrum)."""
+    val = 1.0 / (nfft * (1.0 / rate))       # rfftfreq's bin spacing, computed as it does
+    n_bins = nfft // 2 + 1
+    limit = min(top_hz, (n_bins - 1) * val) + 0.5 * val
+    k = min(n_bins, int(limit // val) + 1)
+    while k > 0 and (k - 1) * val > limit:  # the rounding of the division, either way
+        k -= 1
+    while k < n_bins and k * val <= limit:
+        k += 1
+    return np.arange(k) * val, k
 
 
 def _rfft_head_in_place(x, k):

@@ -69,6 +69,11 @@ def require(module: str, purpose: str):
     try:
         return importlib.import_module(module)
     except ImportError:
-        dist, extra = OPTIONAL[module.split(".")[0]]
-        raise MissingDependency(f"{purpose} needs {dist}, which is not installed: "
-                                f"pip install 'racewave[{extra}]'") from None
+        raise missing_dependency(module, purpose) from None
+
+
+def missing_dependency(module: str, purpose: str) -> MissingDependency:
+    """The :class:`MissingDependency` for ``module`` (a key of :data:`OPTIONAL`, or a submodule of one):
+    ``"<purpose> needs <distribution>, which is not installed: pip install 'racewave[<extra>]'"``."""
+    dist, extra = OPTIONAL[module.split(".")[0]]
+    return MissingDependency(f"{purpose} needs {dist}, which is not installed: pip install 'racewave[{extra}]'")

@@ -46,7 +46,7 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-from racewave.diagnostics.errors import OPTIONAL, InputError, MissingDependency
+from racewave.diagnostics.errors import OPTIONAL, InputError, missing_dependency
 
 __all__ = ["ResultStore", "open_store", "store_url", "COLUMNS", "KEY_COLUMNS", "FLOAT_COLUMNS"]
 
@@ -272,9 +272,7 @@ def open_store(location) -> ResultStore:
     except ImportError as exc:          # the URL's database driver is not installed
         driver = (exc.name or "").split(".")[0]
         if driver in OPTIONAL:
-            dist, extra = OPTIONAL[driver]
-            raise MissingDependency(f"--store {location}: this database needs {dist}, which is not installed: "
-                                    f"pip install 'racewave[{extra}]'") from None
+            raise missing_dependency(driver, f"--store {location}: this database") from None
         raise InputError(f"--store {location}: the database driver {driver or exc} is not installed") from None
     except (sa.exc.ArgumentError, sa.exc.NoSuchModuleError) as exc:
         raise InputError(f"--store {location}: not a usable database URL ({exc})") from None

@@ -65,9 +65,8 @@ def _discontinuities(x, block=1 << 16):
     if sigma <= 0:
         return np.zeros(0, dtype=np.intp)
     level = float(-NormalDist().inv_cdf(_ALPHA / n)) * sigma
-    found = [np.flatnonzero(np.abs(np.diff(x[lo:min(n, lo + block) + 1])) > level) + lo
-             for lo in range(0, n, block)]
-    cand = np.concatenate(found) if found else np.zeros(0, dtype=np.intp)
+    cand = np.concatenate([np.flatnonzero(np.abs(np.diff(x[lo:min(n, lo + block) + 1])) > level) + lo
+                           for lo in range(0, n, block)])  # n >= 32: at least one block
     if cand.size == 0:
         return cand
     # the _NEIGHBOURS differences on either side of each candidate (zero beyond the record)

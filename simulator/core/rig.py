@@ -94,10 +94,11 @@ def _rig_accel(q, v, t, kin, fpar, ipar, gpar, res, lump, acc):
     thd = kin[K_THETADOT]
     unb = gpar[G_UNBALANCE] * thd * thd
     mis = gpar[G_MISALIGN]
-    fx_r = res[R_FX_ROTOR] + lump[0] - c_de * kin[K_XDOT] + gpar[G_LOAD_X] + unb * math.sin(th) \
-        + mis * math.sin(2.0 * th)
-    fz_r = res[R_FZ_ROTOR] + lump[1] - c_de * kin[K_ZDOT] + gpar[G_LOAD_Z] + unb * math.cos(th) \
-        + mis * math.cos(2.0 * th)
+    s1 = math.sin(th)
+    c1 = math.cos(th)
+    # e_r(2θ) from e_r(θ) by the double-angle identities: two libm calls per evaluation instead of four
+    fx_r = res[R_FX_ROTOR] + lump[0] - c_de * kin[K_XDOT] + gpar[G_LOAD_X] + unb * s1 + mis * (2.0 * s1 * c1)
+    fz_r = res[R_FZ_ROTOR] + lump[1] - c_de * kin[K_ZDOT] + gpar[G_LOAD_Z] + unb * c1 + mis * (c1 * c1 - s1 * s1)
     t_r = res[R_T_ROTOR] - gpar[G_K_DRIVE] * q[Q_TH] - gpar[G_C_DRIVE] * v[Q_TH]
     acc[Q_XR] = fx_r / gpar[G_M_ROTOR]
     acc[Q_ZR] = fz_r / gpar[G_M_ROTOR]
